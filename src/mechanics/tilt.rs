@@ -1,0 +1,199 @@
+//! Tilts: which stop a tilt sends the part to, and the steepest tilt that
+//! keeps the part from pivoting at the stop (DOMAIN.md, "Tilt limit at the
+//! stop"; the paper's Section 3.1.2 and Figure 6).
+
+use std::f64::consts::FRAC_PI_2;
+
+use nalgebra::{Point2, Rotation2, Vector2};
+use serde::{Deserialize, Serialize};
+
+use crate::mechanics::push::PushFunction;
+
+/// A fence stop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Stop {
+    /// The left stop (reached by a CCW tilt; used by CW pushes).
+    Left,
+    /// The right stop (reached by a CW tilt; used by CCW pushes).
+    Right,
+}
+
+/// A tilt direction.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TiltDir {
+    /// Clockwise: the part slides to the right stop.
+    Cw,
+    /// Counter-clockwise: the part slides to the left stop.
+    Ccw,
+}
+
+impl TiltDir {
+    /// The stop this tilt sends the part to.
+    pub fn stop(self) -> Stop {
+        match self {
+            TiltDir::Cw => Stop::Right,
+            TiltDir::Ccw => Stop::Left,
+        }
+    }
+
+    /// The tilt that reaches `stop`.
+    pub fn towards(stop: Stop) -> TiltDir {
+        match stop {
+            Stop::Right => TiltDir::Cw,
+            Stop::Left => TiltDir::Ccw,
+        }
+    }
+
+    /// `"cw"` or `"ccw"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            TiltDir::Cw => "cw",
+            TiltDir::Ccw => "ccw",
+        }
+    }
+}
+
+impl Stop {
+    /// `"left"` or `"right"`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Stop::Left => "left",
+            Stop::Right => "right",
+        }
+    }
+}
+
+/// The part's hull in the fence frame for resting on hull edge `edge`:
+/// `x'` along the fence towards `stop`, `y'` up from the fence, the resting
+/// edge on `y' = 0` and the center at `(0, h)`.
+pub fn fence_frame(pf: &PushFunction, edge: usize, stop: Stop) -> Vec<Point2<f64>> {
+    let n = pf.normals[edge];
+    // Rotate the contact normal to point down (-y').
+    let rot = Rotation2::new(-FRAC_PI_2 - n);
+    let h = pf.radius(n);
+    pf.hull
+        .iter()
+        .map(|p| {
+            let q = rot * (p - pf.center);
+            let x = match stop {
+                Stop::Right => q.x,
+                Stop::Left => -q.x,
+            };
+            Point2::new(x, q.y + h)
+        })
+        .collect()
+}
+
+/// The steepest tilt (radians, in `(0, π/2]`) at which a part resting on
+/// hull edge `edge` stays on that edge against `stop`.
+///
+/// DOMAIN.md, force balance: with the edge spanning `[a, b]` in `x'`, the
+/// center at `(cx, h)` and the stop touching at height `ys`, the tilt `phi`
+/// holds iff `a <= cx + (h - ys) tan(phi) <= b`; so `phi_max = atan((b - cx)
+/// / (h - ys))` for `ys < h`, `atan((cx - a) / (ys - h))` for `ys > h`, and
+/// `π/2` when the stop touches an edge that spans `h`.
+pub fn tilt_limit(pf: &PushFunction, edge: usize, stop: Stop) -> f64 {
+    let pts = fence_frame(pf, edge, stop);
+    let m = pts.len();
+    let (p0, p1) = (pts[edge], pts[(edge + 1) % m]);
+    let (a, b) = (p0.x.min(p1.x), p0.x.max(p1.x));
+    let cx = 0.0;
+    let h = pf.radius(pf.normals[edge]);
+    let xmax = pts.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max);
+    let scale = pts
+        .iter()
+        .map(|p| p.coords.norm())
+        .fold(0.0, f64::max)
+        .max(h);
+    let tol = 1e-9 * scale;
+    // The stop touches every hull vertex at the extreme x' (one vertex, or
+    // an edge perpendicular to the fence); contact may act anywhere between.
+    let (ylo, yhi) = pts
+        .iter()
+        .filter(|p| p.x >= xmax - tol)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.y), hi.max(p.y))
+        });
+    let ys = h.clamp(ylo, yhi);
+    if (ys - h).abs() <= tol {
+        FRAC_PI_2
+    } else if ys < h {
+        ((b - cx) / (h - ys)).atan().clamp(0.0, FRAC_PI_2)
+    } else {
+        ((cx - a) / (ys - h)).atan().clamp(0.0, FRAC_PI_2)
+    }
+}
+
+/// Where the part's center sits along the fence when it rests against
+/// `stop`: the distance from the stop face to the center, along the fence.
+pub fn center_offset_from_stop(pf: &PushFunction, edge: usize, stop: Stop) -> f64 {
+    let pts = fence_frame(pf, edge, stop);
+    pts.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// Unit vector along the fence (fence at 0°) towards `stop`, in world terms.
+pub fn towards(stop: Stop) -> Vector2<f64> {
+    match stop {
+        Stop::Right => Vector2::new(1.0, 0.0),
+        Stop::Left => Vector2::new(-1.0, 0.0),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::angle::{deg, rad};
+    use crate::part::Part;
+
+    fn pf(v: &[[f64; 2]], c: Option<[f64; 2]>) -> PushFunction {
+        PushFunction::from_part(&Part::new("t", v, c).unwrap()).unwrap()
+    }
+
+    fn edge_at(p: &PushFunction, theta_deg: f64) -> usize {
+        p.stable
+            .iter()
+            .find(|s| crate::angle::circ_eq(s.angle, rad(theta_deg), 1e-9))
+            .unwrap()
+            .edge
+    }
+
+    #[test]
+    fn triangle_on_its_short_leg() {
+        // DOMAIN.md's worked example: resting on the 30-long leg (180°) it
+        // holds any tilt at the right stop and 45° at the left stop.
+        let p = pf(&[[0.0, 0.0], [60.0, 0.0], [0.0, 30.0]], None);
+        let e = edge_at(&p, 180.0);
+        assert!((deg(tilt_limit(&p, e, Stop::Right)) - 90.0).abs() < 1e-9);
+        assert!((deg(tilt_limit(&p, e, Stop::Left)) - 45.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn triangle_on_its_long_leg() {
+        // On the 60-long leg (270°), edge x' in [-20, 40], center at (0, 10).
+        // Right stop: the stop touches the acute corner (40, 0): ys = 0 < h,
+        // phi = atan(40 / 10). Left stop: the leg x = 0 spans y' in [0, 30]
+        // which holds h = 10: any tilt.
+        let p = pf(&[[0.0, 0.0], [60.0, 0.0], [0.0, 30.0]], None);
+        let e = edge_at(&p, 270.0);
+        assert!((tilt_limit(&p, e, Stop::Right) - (4.0f64).atan()).abs() < 1e-9);
+        assert!((deg(tilt_limit(&p, e, Stop::Left)) - 90.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn stop_above_the_center() {
+        // A trapezoid leaning over the right stop: resting on the bottom
+        // (0,0)-(10,0), its top reaches out to (14, 10). Center (5, 4):
+        // the stop touches (14, 10) at ys = 10 > h = 4, so
+        // phi = atan((cx - a) / (ys - h)) = atan(5 / 6).
+        let p = pf(
+            &[[0.0, 0.0], [10.0, 0.0], [14.0, 10.0], [0.0, 10.0]],
+            Some([5.0, 4.0]),
+        );
+        let e = edge_at(&p, 270.0);
+        assert!((tilt_limit(&p, e, Stop::Right) - (5.0f64 / 6.0).atan()).abs() < 1e-9);
+        // Left stop: the vertical side spans [0, 10] ∋ 4: any tilt.
+        assert!((deg(tilt_limit(&p, e, Stop::Left)) - 90.0).abs() < 1e-9);
+    }
+}

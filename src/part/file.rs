@@ -1,0 +1,313 @@
+//! Part files (TOML) and their diagnostics.
+//!
+//! ```toml
+//! name = "right triangle"        # optional; default: the file's stem
+//! units = "mm"                   # optional; default "mm"
+//! vertices = [[0, 0], [60, 0], [0, 30]]   # >= 3 points, either winding
+//! center = [20, 10]              # optional; default: area centroid
+//! ```
+//!
+//! Every error names the file, the line and column, shows the line with a
+//! caret (through `miette`) and says what to fix.
+
+use std::ops::Range;
+use std::path::Path;
+
+use miette::{Diagnostic, NamedSource, SourceSpan};
+use serde::Deserialize;
+use thiserror::Error;
+use toml::Spanned;
+
+use super::{GeometryError, Part};
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PartFile {
+    name: Option<Spanned<String>>,
+    units: Option<Spanned<String>>,
+    vertices: Spanned<Vec<Spanned<Vec<f64>>>>,
+    center: Option<Spanned<Vec<f64>>>,
+}
+
+/// A part file that could not be loaded: where, what, and how to fix it.
+#[derive(Debug, Clone, Error, Diagnostic)]
+#[error("{path}:{line}:{column}: {message}")]
+pub struct PartFileError {
+    /// The file's path as given.
+    pub path: String,
+    /// 1-based line of the offending text (0 when the file could not be read).
+    pub line: usize,
+    /// 1-based column.
+    pub column: usize,
+    /// What is wrong.
+    pub message: String,
+    /// How to fix it.
+    #[help]
+    pub help: Option<String>,
+    #[source_code]
+    src: NamedSource<String>,
+    #[label("{label}")]
+    span: Option<SourceSpan>,
+    label: String,
+}
+
+impl PartFileError {
+    fn new(
+        path: &str,
+        text: &str,
+        span: Option<Range<usize>>,
+        message: String,
+        help: &str,
+    ) -> Self {
+        let (line, column) = span
+            .as_ref()
+            .map(|s| line_col(text, s.start))
+            .unwrap_or((0, 0));
+        let label = message.clone();
+        PartFileError {
+            path: path.to_string(),
+            line,
+            column,
+            message,
+            help: (!help.is_empty()).then(|| help.to_string()),
+            src: NamedSource::new(path, text.to_string()),
+            span: span.map(|s| SourceSpan::from(s.start..s.end.max(s.start))),
+            label,
+        }
+    }
+
+    /// An error reading the file itself (missing, unreadable, not UTF-8).
+    pub fn io(path: &str, err: &std::io::Error) -> Self {
+        PartFileError::new(
+            path,
+            "",
+            None,
+            format!("cannot read the part file: {err}"),
+            "check the path",
+        )
+    }
+
+    /// One line, for status bars: `file:line:col: message (help)`.
+    pub fn one_line(&self) -> String {
+        let loc = if self.line > 0 {
+            format!("{}:{}:{}", self.path, self.line, self.column)
+        } else {
+            self.path.clone()
+        };
+        match &self.help {
+            Some(h) => format!("{loc}: {} ({h})", self.message),
+            None => format!("{loc}: {}", self.message),
+        }
+    }
+}
+
+/// 1-based line and column (in characters) of a byte offset.
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(text.len());
+    let before = text.get(..offset).unwrap_or(text);
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+/// Read and validate a part file.
+pub fn load_part(path: &Path) -> Result<Part, PartFileError> {
+    let shown = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|e| PartFileError::io(&shown, &e))?;
+    let text = String::from_utf8(bytes).map_err(|_| {
+        PartFileError::new(
+            &shown,
+            "",
+            None,
+            "the part file is not UTF-8 text".into(),
+            "save it as UTF-8",
+        )
+    })?;
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "part".into());
+    parse_part(&shown, &text, &stem)
+}
+
+/// Parse and validate the text of a part file. `path` is used in messages
+/// and `default_name` when the file has no `name`.
+pub fn parse_part(path: &str, text: &str, default_name: &str) -> Result<Part, PartFileError> {
+    let file: PartFile = toml::from_str(text).map_err(|e| {
+        let msg = e.message().trim().to_string();
+        let help = toml_help(&msg);
+        PartFileError::new(path, text, e.span(), msg, help)
+    })?;
+    let err = |span: Option<Range<usize>>, msg: String, help: &str| {
+        PartFileError::new(path, text, span, msg, help)
+    };
+    let pair = |v: &Spanned<Vec<f64>>, what: &str| match v.get_ref().as_slice() {
+        [x, y] => Ok([*x, *y]),
+        other => Err(err(
+            Some(v.span()),
+            format!("{what} has {} numbers, expected 2", other.len()),
+            "write a point as [x, y]",
+        )),
+    };
+    let mut verts: Vec<[f64; 2]> = Vec::with_capacity(file.vertices.get_ref().len());
+    for (i, v) in file.vertices.get_ref().iter().enumerate() {
+        verts.push(pair(v, &format!("vertex {i}"))?);
+    }
+    let vspan = |i: usize| file.vertices.get_ref().get(i).map(|v| v.span());
+    let all = Some(file.vertices.span());
+    let center = match &file.center {
+        Some(c) => Some(pair(c, "center")?),
+        None => None,
+    };
+    let mut part = Part::new(
+        file.name
+            .as_ref()
+            .map_or(default_name.to_string(), |n| n.get_ref().clone()),
+        &verts,
+        center,
+    )
+    .map_err(|g| {
+        let msg = g.to_string();
+        match g {
+            GeometryError::TooFewVertices { .. } => {
+                err(all.clone(), msg, "list at least three [x, y] points")
+            }
+            GeometryError::NotFinite { index } => {
+                err(vspan(index), msg, "use finite numbers (no nan or inf)")
+            }
+            GeometryError::TooLarge { index, .. } => err(
+                vspan(index),
+                msg,
+                "rescale the part: change units or move it near the origin",
+            ),
+            GeometryError::RepeatedVertex { index, previous } => err(
+                vspan(index),
+                msg,
+                if index + 1 == verts.len() && previous == 0 {
+                    "the outline closes by itself: do not repeat the first vertex at the end"
+                } else {
+                    "remove the duplicate"
+                },
+            ),
+            GeometryError::Collinear => err(all.clone(), msg, "the vertices must outline a region"),
+            GeometryError::Spike { index } => err(
+                vspan(index),
+                msg,
+                "remove this vertex or correct its coordinates",
+            ),
+            GeometryError::ZeroArea { .. } => {
+                err(all.clone(), msg, "the vertices must outline a region")
+            }
+            GeometryError::SelfIntersecting { a, b } => {
+                let span = match (vspan(a), vspan(b)) {
+                    (Some(x), Some(y)) => Some(x.start..y.end.max(x.start)),
+                    (x, _) => x,
+                };
+                err(
+                    span,
+                    msg,
+                    "list the vertices in order around the outline, so no two edges cross",
+                )
+            }
+            GeometryError::CenterOutside { .. } | GeometryError::CenterNotFinite => err(
+                file.center.as_ref().map(|c| c.span()),
+                msg,
+                "move `center` inside the outline, or remove it to use the area centroid",
+            ),
+        }
+    })?;
+    if let Some(u) = &file.units {
+        let u = u.get_ref().trim();
+        if u.is_empty() {
+            return Err(err(
+                file.units.as_ref().map(|s| s.span()),
+                "`units` is empty".into(),
+                "write e.g. units = \"mm\"",
+            ));
+        }
+        part.units = u.to_string();
+    }
+    Ok(part)
+}
+
+fn toml_help(msg: &str) -> &'static str {
+    if msg.contains("unknown field") {
+        "the keys of a part file are name, units, vertices and center"
+    } else if msg.contains("missing field") {
+        "add vertices = [[x, y], ...] with at least three points"
+    } else if msg.contains("invalid length") || msg.contains("expected an array") {
+        "each vertex is a pair [x, y]"
+    } else if msg.contains("invalid type") {
+        "coordinates are numbers, vertices are [x, y] pairs"
+    } else {
+        "fix the TOML syntax here"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_the_example() {
+        let p = parse_part(
+            "t.toml",
+            "name = \"right triangle\"\nunits = \"mm\"\nvertices = [[0, 0], [60, 0], [0, 30]]\ncenter = [20, 10]\n",
+            "t",
+        )
+        .unwrap();
+        assert_eq!(p.name, "right triangle");
+        assert_eq!(p.units, "mm");
+        assert_eq!(p.outline.len(), 3);
+        assert!(p.center_given);
+    }
+
+    #[test]
+    fn default_name_and_center() {
+        let p = parse_part("x.toml", "vertices = [[0, 0], [60, 0], [0, 30]]", "x").unwrap();
+        assert_eq!(p.name, "x");
+        assert!(!p.center_given);
+        assert!((p.center.x - 20.0).abs() < 1e-12);
+    }
+
+    fn err(text: &str) -> PartFileError {
+        parse_part("bad.toml", text, "bad").unwrap_err()
+    }
+
+    #[test]
+    fn errors_point_at_the_line() {
+        let e = err("vertices = [[0, 0], [60, 0], [0, 30]]\ncentre = [1, 1]\n");
+        assert_eq!(e.line, 2);
+        assert!(e.message.contains("unknown field"), "{}", e.message);
+        let e = err("name = \"x\"\n");
+        assert!(e.message.contains("missing field"), "{}", e.message);
+        let e = err("vertices = [[0, 0],\n [60, 0],\n [60, 0],\n [0, 30]]\n");
+        assert_eq!((e.line, e.column), (3, 2));
+        assert!(e.message.contains("repeats"));
+        let e = err("vertices = [[0, 0], [60, 0], [0, 30]]\ncenter = [70, 70]\n");
+        assert_eq!(e.line, 2);
+        assert!(e.message.contains("not strictly inside"));
+        let e = err("vertices = [[0, 0], [60, 0], [0, 30], [0, 0]]\n");
+        assert!(
+            e.help
+                .as_deref()
+                .unwrap()
+                .contains("do not repeat the first")
+        );
+        let e = err("vertices = [[0, 0], [60, 0], [0, nan]]\n");
+        assert!(e.message.contains("not a finite"));
+        let e = err("vertices = [[0, 0], [60, 0, 1], [0, 30]]\n");
+        assert_eq!(e.line, 1);
+        let e = err("vertices = [[0, 0], [60, 0], [0, 30]\n");
+        assert!(e.line >= 1);
+        let e = err("vertices = [[0, 0], [10, 10], [10, 0], [0, 10]]\n");
+        assert!(e.message.contains("intersects itself"));
+    }
+
+    #[test]
+    fn line_col_counts_characters() {
+        assert_eq!(line_col("ab\ncd", 4), (2, 2));
+        assert_eq!(line_col("é\nx", 3), (2, 1));
+        assert_eq!(line_col("", 10), (1, 1));
+    }
+}

@@ -1,0 +1,413 @@
+//! Polygon validation: finiteness, repeated and collinear vertices, area,
+//! self-intersection, and the center-inside-hull test.
+
+use nalgebra::{Point2, Vector2};
+use thiserror::Error;
+
+/// Coordinates beyond this magnitude are rejected: the geometry would lose
+/// precision (f64 has ~16 significant digits; tolerances here are relative
+/// to 1e-12).
+pub const MAX_COORD: f64 = 1e9;
+
+/// Relative tolerance for collinearity and near-zero area.
+const REL_TOL: f64 = 1e-12;
+
+/// What is wrong with a part's geometry. Vertex indices are in the order the
+/// vertices were given.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum GeometryError {
+    /// Fewer than three vertices.
+    #[error("a part needs at least 3 vertices, found {count}")]
+    TooFewVertices { count: usize },
+    /// A coordinate is NaN or infinite.
+    #[error("vertex {index} has a coordinate that is not a finite number")]
+    NotFinite { index: usize },
+    /// A coordinate is too large for the geometry to stay precise.
+    #[error("vertex {index} has a coordinate of magnitude {value:e}, beyond the limit of 1e9")]
+    TooLarge { index: usize, value: f64 },
+    /// Two consecutive vertices coincide.
+    #[error("vertex {index} repeats vertex {previous}")]
+    RepeatedVertex { index: usize, previous: usize },
+    /// All vertices lie on one line.
+    #[error("all vertices are collinear: the part has no area")]
+    Collinear,
+    /// The outline doubles back on itself along a line at this vertex.
+    #[error("the outline doubles back on itself at vertex {index}")]
+    Spike { index: usize },
+    /// The area is zero or negligible.
+    #[error("the outline encloses (almost) no area: {area:e}")]
+    ZeroArea { area: f64 },
+    /// Two edges cross or touch.
+    #[error(
+        "the outline intersects itself: edge {a} (vertex {a} to the next) meets edge {b} (vertex {b} to the next)"
+    )]
+    SelfIntersecting { a: usize, b: usize },
+    /// The center is not strictly inside the convex hull.
+    #[error(
+        "the center of friction ({x}, {y}) is not strictly inside the part's convex hull: no stable rest exists"
+    )]
+    CenterOutside { x: f64, y: f64 },
+    /// The center is not finite or too large.
+    #[error("the center of friction is not a finite number within 1e9")]
+    CenterNotFinite,
+}
+
+pub(crate) fn check_coord(x: f64, y: f64) -> Result<(), f64> {
+    if !x.is_finite() || !y.is_finite() {
+        return Err(f64::NAN);
+    }
+    let m = x.abs().max(y.abs());
+    if m > MAX_COORD { Err(m) } else { Ok(()) }
+}
+
+fn cross(a: Vector2<f64>, b: Vector2<f64>) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+/// Signed area by the shoelace formula (relative to the first vertex, for
+/// precision).
+pub(crate) fn signed_area(pts: &[Point2<f64>]) -> f64 {
+    let Some(o) = pts.first() else { return 0.0 };
+    let n = pts.len();
+    let mut s = 0.0;
+    for i in 0..n {
+        let a = pts[i] - o;
+        let b = pts[(i + 1) % n] - o;
+        s += cross(a, b);
+    }
+    s / 2.0
+}
+
+/// Area centroid of a simple polygon (either winding).
+pub(crate) fn area_centroid(pts: &[Point2<f64>]) -> Option<Point2<f64>> {
+    let o = *pts.first()?;
+    let n = pts.len();
+    let (mut a2, mut cx, mut cy) = (0.0, 0.0, 0.0);
+    for i in 0..n {
+        let p = pts[i] - o;
+        let q = pts[(i + 1) % n] - o;
+        let w = cross(p, q);
+        a2 += w;
+        cx += (p.x + q.x) * w;
+        cy += (p.y + q.y) * w;
+    }
+    if a2 == 0.0 {
+        return None;
+    }
+    Some(Point2::new(o.x + cx / (3.0 * a2), o.y + cy / (3.0 * a2)))
+}
+
+/// Validate raw vertices; return the CCW outline with collinear runs merged,
+/// and its area centroid.
+pub(crate) fn validate_outline(
+    raw: &[[f64; 2]],
+) -> Result<(Vec<Point2<f64>>, Point2<f64>), GeometryError> {
+    for (i, [x, y]) in raw.iter().enumerate() {
+        match check_coord(*x, *y) {
+            Ok(()) => {}
+            Err(m) if m.is_nan() => return Err(GeometryError::NotFinite { index: i }),
+            Err(m) => return Err(GeometryError::TooLarge { index: i, value: m }),
+        }
+    }
+    let n = raw.len();
+    if n < 3 {
+        return Err(GeometryError::TooFewVertices { count: n });
+    }
+    let pts: Vec<Point2<f64>> = raw.iter().map(|[x, y]| Point2::new(*x, *y)).collect();
+    let scale = bbox_diag(&pts);
+    for i in 0..n {
+        let j = (i + 1) % n;
+        if (pts[j] - pts[i]).norm() <= REL_TOL * scale {
+            let (index, previous) = if j == 0 { (i, 0) } else { (j, i) };
+            return Err(GeometryError::RepeatedVertex { index, previous });
+        }
+    }
+    // Merge collinear consecutive vertices; a vertex where the outline turns
+    // back along the same line is a degenerate self-overlap.
+    let mut keep: Vec<usize> = (0..n).collect();
+    loop {
+        let m = keep.len();
+        if m < 3 {
+            return Err(GeometryError::Collinear);
+        }
+        let mut removed = None;
+        for k in 0..m {
+            let a = pts[keep[(k + m - 1) % m]];
+            let b = pts[keep[k]];
+            let c = pts[keep[(k + 1) % m]];
+            let (u, v) = (b - a, c - b);
+            if cross(u, v).abs() <= REL_TOL * u.norm() * v.norm() {
+                if u.dot(&v) < 0.0 {
+                    if keep.len() == 3 || all_collinear(&pts) {
+                        return Err(GeometryError::Collinear);
+                    }
+                    return Err(GeometryError::Spike { index: keep[k] });
+                }
+                removed = Some(k);
+                break;
+            }
+        }
+        match removed {
+            Some(k) => {
+                keep.remove(k);
+            }
+            None => break,
+        }
+    }
+    let mut outline: Vec<Point2<f64>> = keep.iter().map(|&i| pts[i]).collect();
+    if let Some((a, b)) = find_self_intersection(&outline) {
+        return Err(GeometryError::SelfIntersecting {
+            a: keep[a],
+            b: keep[b],
+        });
+    }
+    let area = signed_area(&outline);
+    if area.abs() <= 1e-9 * scale * scale {
+        return Err(GeometryError::ZeroArea { area: area.abs() });
+    }
+    let centroid = area_centroid(&outline).ok_or(GeometryError::ZeroArea { area: 0.0 })?;
+    if area < 0.0 {
+        outline.reverse();
+    }
+    Ok((outline, centroid))
+}
+
+fn all_collinear(pts: &[Point2<f64>]) -> bool {
+    let Some(&a) = pts.first() else { return true };
+    let Some(&b) = pts.iter().max_by(|p, q| {
+        (**p - a)
+            .norm_squared()
+            .total_cmp(&(**q - a).norm_squared())
+    }) else {
+        return true;
+    };
+    let u = b - a;
+    pts.iter()
+        .all(|p| cross(u, p - a).abs() <= REL_TOL * u.norm_squared().max(f64::MIN_POSITIVE))
+}
+
+fn bbox_diag(pts: &[Point2<f64>]) -> f64 {
+    let (mut lo, mut hi) = (
+        Vector2::repeat(f64::INFINITY),
+        Vector2::repeat(f64::NEG_INFINITY),
+    );
+    for p in pts {
+        lo = lo.inf(&p.coords);
+        hi = hi.sup(&p.coords);
+    }
+    (hi - lo).norm()
+}
+
+/// Orientation of `c` relative to the line `a -> b`, with a tolerance
+/// relative to the segment lengths: `0` means collinear.
+fn orient(a: Point2<f64>, b: Point2<f64>, c: Point2<f64>) -> i8 {
+    let u = b - a;
+    let v = c - a;
+    let x = cross(u, v);
+    let tol = REL_TOL * u.norm() * v.norm();
+    if x > tol {
+        1
+    } else if x < -tol {
+        -1
+    } else {
+        0
+    }
+}
+
+fn on_segment(a: Point2<f64>, b: Point2<f64>, p: Point2<f64>) -> bool {
+    p.x >= a.x.min(b.x) && p.x <= a.x.max(b.x) && p.y >= a.y.min(b.y) && p.y <= a.y.max(b.y)
+}
+
+/// Whether two closed segments share any point.
+fn segments_meet(p1: Point2<f64>, p2: Point2<f64>, q1: Point2<f64>, q2: Point2<f64>) -> bool {
+    let d1 = orient(q1, q2, p1);
+    let d2 = orient(q1, q2, p2);
+    let d3 = orient(p1, p2, q1);
+    let d4 = orient(p1, p2, q2);
+    if d1 * d2 < 0 && d3 * d4 < 0 {
+        return true;
+    }
+    (d1 == 0 && on_segment(q1, q2, p1))
+        || (d2 == 0 && on_segment(q1, q2, p2))
+        || (d3 == 0 && on_segment(p1, p2, q1))
+        || (d4 == 0 && on_segment(p1, p2, q2))
+}
+
+/// Find two non-adjacent edges that cross or touch (edge `i` runs from vertex
+/// `i` to `i + 1`). A sweep over x: edges sorted by their left end, each
+/// compared only with edges whose x-extent overlaps it. Adjacent edges may
+/// share only their common vertex, which the collinear merge already ensures.
+pub(crate) fn find_self_intersection(pts: &[Point2<f64>]) -> Option<(usize, usize)> {
+    let n = pts.len();
+    let seg = |i: usize| (pts[i], pts[(i + 1) % n]);
+    let mut order: Vec<(f64, f64, usize)> = (0..n)
+        .map(|i| {
+            let (a, b) = seg(i);
+            (a.x.min(b.x), a.x.max(b.x), i)
+        })
+        .collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut found: Option<(usize, usize)> = None;
+    for (k, &(_, xmax, i)) in order.iter().enumerate() {
+        for &(xmin2, _, j) in &order[k + 1..] {
+            if xmin2 > xmax {
+                break;
+            }
+            let adjacent = (i + 1) % n == j || (j + 1) % n == i;
+            if adjacent {
+                continue;
+            }
+            let (a, b) = seg(i);
+            let (c, d) = seg(j);
+            let (ylo1, yhi1) = (a.y.min(b.y), a.y.max(b.y));
+            let (ylo2, yhi2) = (c.y.min(d.y), c.y.max(d.y));
+            if ylo2 > yhi1 || ylo1 > yhi2 {
+                continue;
+            }
+            if segments_meet(a, b, c, d) {
+                let pair = (i.min(j), i.max(j));
+                // Report the first crossing in outline order, deterministically.
+                if found.is_none_or(|f| pair < f) {
+                    found = Some(pair);
+                }
+            }
+        }
+    }
+    found
+}
+
+/// Check that `c` lies strictly inside the convex hull of the outline.
+pub(crate) fn check_center_inside(
+    outline: &[Point2<f64>],
+    c: Point2<f64>,
+) -> Result<(), GeometryError> {
+    let hull = crate::mechanics::hull::convex_hull(outline);
+    let n = hull.len();
+    let scale = bbox_diag(outline);
+    for i in 0..n {
+        let a = hull[i];
+        let b = hull[(i + 1) % n];
+        let e = b - a;
+        // Distance of c to the left of edge a->b (inside for a CCW hull).
+        let dist = cross(e, c - a) / e.norm();
+        if dist <= 1e-9 * scale {
+            return Err(GeometryError::CenterOutside { x: c.x, y: c.y });
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn v(pts: &[[f64; 2]]) -> Result<(Vec<Point2<f64>>, Point2<f64>), GeometryError> {
+        validate_outline(pts)
+    }
+
+    #[test]
+    fn accepts_a_triangle_in_either_winding() {
+        let (o, c) = v(&[[0.0, 0.0], [60.0, 0.0], [0.0, 30.0]]).unwrap();
+        assert!(signed_area(&o) > 0.0);
+        assert!((c - Point2::new(20.0, 10.0)).norm() < 1e-12);
+        let (o2, c2) = v(&[[0.0, 30.0], [60.0, 0.0], [0.0, 0.0]]).unwrap();
+        assert!(signed_area(&o2) > 0.0);
+        assert!((c2 - c).norm() < 1e-12);
+    }
+
+    #[test]
+    fn merges_collinear_vertices() {
+        let (o, _) = v(&[[0.0, 0.0], [30.0, 0.0], [60.0, 0.0], [0.0, 30.0]]).unwrap();
+        assert_eq!(o.len(), 3);
+    }
+
+    #[test]
+    fn rejects_bad_outlines() {
+        assert_eq!(
+            v(&[[0.0, 0.0], [1.0, 0.0]]),
+            Err(GeometryError::TooFewVertices { count: 2 })
+        );
+        assert_eq!(
+            v(&[[0.0, 0.0], [f64::NAN, 0.0], [0.0, 1.0]]),
+            Err(GeometryError::NotFinite { index: 1 })
+        );
+        assert!(matches!(
+            v(&[[0.0, 0.0], [2e9, 0.0], [0.0, 1.0]]),
+            Err(GeometryError::TooLarge { index: 1, .. })
+        ));
+        assert_eq!(
+            v(&[[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [0.0, 1.0]]),
+            Err(GeometryError::RepeatedVertex {
+                index: 2,
+                previous: 1
+            })
+        );
+        assert_eq!(
+            v(&[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0], [0.0, 0.0]]),
+            Err(GeometryError::RepeatedVertex {
+                index: 3,
+                previous: 0
+            })
+        );
+        assert_eq!(
+            v(&[[0.0, 0.0], [1.0, 1.0], [2.0, 2.0], [3.0, 3.0]]),
+            Err(GeometryError::Collinear)
+        );
+        // A bow tie: edges 0 and 2 cross.
+        assert_eq!(
+            v(&[[0.0, 0.0], [10.0, 10.0], [10.0, 0.0], [0.0, 10.0]]),
+            Err(GeometryError::SelfIntersecting { a: 0, b: 2 })
+        );
+        // Touching: vertex 4 lies on edge 1.
+        assert!(matches!(
+            v(&[
+                [0.0, 0.0],
+                [10.0, 0.0],
+                [10.0, 10.0],
+                [0.0, 10.0],
+                [10.0, 5.0],
+                [0.0, 5.0]
+            ]),
+            Err(GeometryError::SelfIntersecting { .. })
+        ));
+        assert!(matches!(
+            v(&[[0.0, 0.0], [1.0, 0.0], [0.5, 1e-11]]),
+            Err(GeometryError::ZeroArea { .. })
+        ));
+    }
+
+    #[test]
+    fn spike_is_rejected() {
+        assert!(matches!(
+            v(&[[0.0, 0.0], [10.0, 0.0], [5.0, 0.0], [0.0, 10.0]]),
+            Err(GeometryError::Spike { index: 1 })
+        ));
+    }
+
+    #[test]
+    fn center_must_be_inside_hull() {
+        let (o, _) = v(&[[0.0, 0.0], [60.0, 0.0], [0.0, 30.0]]).unwrap();
+        assert!(check_center_inside(&o, Point2::new(20.0, 10.0)).is_ok());
+        assert!(check_center_inside(&o, Point2::new(30.0, 0.0)).is_err());
+        assert!(check_center_inside(&o, Point2::new(-1.0, 5.0)).is_err());
+    }
+
+    #[test]
+    fn centroid_of_l_shape_is_not_the_hulls() {
+        let l = [
+            [0.0, 0.0],
+            [40.0, 0.0],
+            [40.0, 10.0],
+            [10.0, 10.0],
+            [10.0, 40.0],
+            [0.0, 40.0],
+        ];
+        let (_, c) = v(&l).unwrap();
+        // Two rectangles: 40x10 at (20,5) area 400, 10x30 at (5,25) area 300.
+        let expect = Point2::new(
+            (20.0 * 400.0 + 5.0 * 300.0) / 700.0,
+            (5.0 * 400.0 + 25.0 * 300.0) / 700.0,
+        );
+        assert!((c - expect).norm() < 1e-9);
+    }
+}
