@@ -86,6 +86,12 @@ pub fn out_deg_signed(a: f64) -> f64 {
     round_deg(deg(wrap_pi(a)))
 }
 
+/// Signed degrees in `(-180, 180]`, rounded, of an angle that is already in
+/// `(-π, π]` or at its closed ends (push ranges): `-π` stays `-180`.
+pub fn sdeg_of(a: f64) -> f64 {
+    round_deg(deg(a))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

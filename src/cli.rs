@@ -2,7 +2,9 @@
 
 use std::path::PathBuf;
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+use onejoc::plan::{PlanOptions, Preset, options::DEFAULT_MAX_STATES};
 
 /// Plan and debug sensorless part orienting with a one-joint fence over a
 /// conveyor.
@@ -27,4 +29,103 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Plan the shortest sensorless plan: initial catch, stages of (tilt,
+    /// stable push, catch), final tilt.
+    Plan {
+        /// Part file (TOML).
+        part: PathBuf,
+        #[command(flatten)]
+        opts: PlanArgs,
+        /// Print one JSON object instead of the step list.
+        #[arg(long)]
+        json: bool,
+        /// Save the plan as a plan file (TOML), e.g. plans/NAME.toml.
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
+    },
+    /// Re-execute a saved plan against the current part file.
+    ///
+    /// Exit status 0: still valid; 3: no longer orients the part; 1: bad input.
+    Check {
+        /// Plan file (TOML).
+        plan: PathBuf,
+        /// Check against this part file instead of the one the plan names.
+        #[arg(long)]
+        part: Option<PathBuf>,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// Which planner to run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PlannerArg {
+    /// Breadth-first search; with minimum range 0, backchaining when the
+    /// search hits its state limit.
+    Auto,
+    /// Breadth-first search under the paper's rule.
+    Bfs,
+    /// Goldberg's backchaining (minimum range 0 only).
+    Backchain,
+}
+
+/// Planner options on the command line.
+#[derive(Debug, Clone, Args)]
+pub struct PlanArgs {
+    /// Allowed push angles LO,HI in degrees (-180 <= LO < HI <= 180).
+    #[arg(
+        long,
+        value_name = "LO,HI",
+        value_delimiter = ',',
+        num_args = 2,
+        allow_hyphen_values = true,
+        conflicts_with = "preset"
+    )]
+    pub push_range: Option<Vec<f64>>,
+    /// A named push range: full (-180,180), half (-90,90), right [0,180), left (-180,0].
+    #[arg(long, value_enum)]
+    pub preset: Option<Preset>,
+    /// Minimum width of a valid equivalence range, degrees.
+    #[arg(
+        long,
+        value_name = "DEG",
+        default_value_t = 5.0,
+        allow_hyphen_values = true
+    )]
+    pub min_range: f64,
+    /// Largest tilt, degrees.
+    #[arg(
+        long,
+        value_name = "DEG",
+        default_value_t = 45.0,
+        allow_hyphen_values = true
+    )]
+    pub tilt_cap: f64,
+    /// Bound on the states the breadth-first search may visit.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_MAX_STATES)]
+    pub max_states: usize,
+    /// Which planner to run.
+    #[arg(long, value_enum, default_value_t = PlannerArg::Auto)]
+    pub planner: PlannerArg,
+}
+
+impl PlanArgs {
+    /// The planner options these flags give.
+    pub fn options(&self) -> PlanOptions {
+        let range = match (&self.push_range, self.preset) {
+            (Some(v), _) if v.len() == 2 => [v[0], v[1]],
+            (_, Some(p)) => {
+                let (lo, hi) = p.range_deg();
+                [lo, hi]
+            }
+            _ => [-180.0, 180.0],
+        };
+        PlanOptions {
+            push_range_deg: range,
+            min_range_deg: self.min_range,
+            tilt_cap_deg: self.tilt_cap,
+            max_states: self.max_states.max(1),
+        }
+    }
 }

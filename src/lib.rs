@@ -7,6 +7,7 @@
 pub mod angle;
 pub mod mechanics;
 pub mod part;
+pub mod plan;
 pub mod report;
 
 /// The bundled default part (`parts/right_triangle.toml`, compiled in), so a

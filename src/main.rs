@@ -3,6 +3,7 @@
 //! longer orients the part).
 
 use std::io::IsTerminal;
+use std::path::Path;
 use std::process::ExitCode;
 
 use clap::Parser;
@@ -10,11 +11,14 @@ use miette::{Diagnostic, GraphicalReportHandler, GraphicalTheme};
 
 use onejoc::mechanics::PushFunction;
 use onejoc::part::{PartFileError, load_part};
+use onejoc::plan::check::{CheckStatus, check_plan};
+use onejoc::plan::file::{PlanFile, relative_path, sha256_hex};
+use onejoc::plan::{PlanOptions, PlanOutcome, backchain};
 use onejoc::report;
 
 mod cli;
 
-use cli::{Cli, Command};
+use cli::{Cli, Command, PlanArgs, PlannerArg};
 
 /// Write a diagnostic to stderr with the offending line and a caret.
 fn print_diagnostic(d: &dyn Diagnostic) {
@@ -68,9 +72,171 @@ fn analyze(path: &std::path::Path, json: bool) -> Result<(), Failure> {
     Ok(())
 }
 
+fn push_function(
+    part: &onejoc::part::Part,
+    path: &std::path::Path,
+) -> Result<PushFunction, Failure> {
+    PushFunction::from_part(part).map_err(|e| Failure::Message(format!("{}: {e}", path.display())))
+}
+
+/// Run the planner the flags ask for.
+fn run_planner(
+    pf: &PushFunction,
+    opts: &PlanOptions,
+    which: PlannerArg,
+) -> Result<PlanOutcome, Failure> {
+    opts.validate()
+        .map_err(|e| Failure::Message(e.to_string()))?;
+    let backchain = || match backchain::plan_backchain(pf, opts) {
+        Ok(p) => PlanOutcome::Plan(p),
+        Err(_) => PlanOutcome::NotOrientable {
+            reason: onejoc::plan::explain_failure(pf, opts),
+        },
+    };
+    Ok(match which {
+        PlannerArg::Backchain => {
+            if opts.min_range_deg != 0.0 {
+                return Err(Failure::Message(
+                    "backchaining plans with minimum range 0: add --min-range 0".into(),
+                ));
+            }
+            backchain()
+        }
+        PlannerArg::Bfs => onejoc::plan::plan(pf, opts),
+        PlannerArg::Auto => match onejoc::plan::plan(pf, opts) {
+            PlanOutcome::SearchLimit { .. } if opts.min_range_deg == 0.0 => backchain(),
+            other => other,
+        },
+    })
+}
+
+fn plan_cmd(
+    path: &Path,
+    args: &PlanArgs,
+    json: bool,
+    out_path: Option<&Path>,
+) -> Result<(), Failure> {
+    let part = load_part(path)?;
+    let pf = push_function(&part, path)?;
+    let opts = args.options();
+    let outcome = run_planner(&pf, &opts, args.planner)?;
+    let rep = report::plan_report(&part, &pf, &opts, &outcome);
+    if let (Some(dest), PlanOutcome::Plan(p)) = (out_path, &outcome) {
+        let bytes = std::fs::read(path)
+            .map_err(|e| Failure::Message(format!("{}: {e}", path.display())))?;
+        let dir = dest
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let rel = relative_path(dir, path);
+        let file = PlanFile::from_plan(
+            p,
+            &pf,
+            &part.name,
+            &rel.to_string_lossy().replace('\\', "/"),
+            &bytes,
+        );
+        let text = file
+            .to_toml()
+            .map_err(|e| Failure::Message(format!("cannot write the plan: {e}")))?;
+        std::fs::write(dest, text)
+            .map_err(|e| Failure::Message(format!("{}: {e}", dest.display())))?;
+        if !json {
+            eprintln!("saved {}", dest.display());
+        }
+    }
+    if json {
+        let s = serde_json::to_string_pretty(&rep).map_err(|e| Failure::Message(e.to_string()))?;
+        out(&format!("{s}\n"))
+    } else {
+        out(&report::plan_text(&rep))
+    }
+}
+
+/// Read a plan file, reporting TOML errors with the line.
+fn load_plan(path: &Path) -> Result<PlanFile, Failure> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        Failure::Message(format!(
+            "{}: cannot read the plan file: {e}",
+            path.display()
+        ))
+    })?;
+    PlanFile::from_toml(&text).map_err(|e| {
+        let (line, col) = e.span().map_or((0, 0), |s| {
+            let before = &text[..s.start.min(text.len())];
+            (
+                before.matches('\n').count() + 1,
+                before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1,
+            )
+        });
+        Failure::Message(format!(
+            "{}:{line}:{col}: {}",
+            path.display(),
+            e.message().trim()
+        ))
+    })
+}
+
+fn check_cmd(
+    plan_path: &Path,
+    part_override: Option<&Path>,
+    json: bool,
+) -> Result<ExitCode, Failure> {
+    let plan = load_plan(plan_path)?;
+    let part_path = match part_override {
+        Some(p) => p.to_path_buf(),
+        None => plan_path
+            .parent()
+            .unwrap_or(Path::new("."))
+            .join(&plan.part),
+    };
+    let part = load_part(&part_path)?;
+    let bytes = std::fs::read(&part_path)
+        .map_err(|e| Failure::Message(format!("{}: {e}", part_path.display())))?;
+    let pf = push_function(&part, &part_path)?;
+    let rep = check_plan(&pf, &plan, &sha256_hex(&bytes));
+    if json {
+        let s = serde_json::to_string_pretty(&rep).map_err(|e| Failure::Message(e.to_string()))?;
+        out(&format!("{s}\n"))?;
+    } else {
+        let mut s = String::new();
+        match &rep.status {
+            CheckStatus::Valid => s.push_str(&format!(
+                "valid: {} stages bring {} to {:.3}° against the {} stop\n",
+                plan.stages.len(),
+                part.name,
+                plan.fin.orientation_deg,
+                plan.fin.stop.as_str()
+            )),
+            CheckStatus::NoLongerOrients { stage, reason } => {
+                if *stage > 0 {
+                    s.push_str(&format!("no longer orients: stage {stage}: {reason}\n"));
+                } else {
+                    s.push_str(&format!("no longer orients: {reason}\n"));
+                }
+            }
+        }
+        for n in &rep.notes {
+            s.push_str(&format!("note: {n}\n"));
+        }
+        out(&s)?;
+    }
+    Ok(match rep.status {
+        CheckStatus::Valid => ExitCode::SUCCESS,
+        CheckStatus::NoLongerOrients { .. } => ExitCode::from(3),
+    })
+}
+
 fn run(cli: Cli) -> Result<ExitCode, Failure> {
     match cli.command {
         Some(Command::Analyze { part, json }) => analyze(&part, json).map(|_| ExitCode::SUCCESS),
+        Some(Command::Plan {
+            part,
+            opts,
+            json,
+            out,
+        }) => plan_cmd(&part, &opts, json, out.as_deref()).map(|_| ExitCode::SUCCESS),
+        Some(Command::Check { plan, part, json }) => check_cmd(&plan, part.as_deref(), json),
         None => {
             let part = onejoc::default_part();
             let pf = PushFunction::from_part(&part).map_err(|e| Failure::Message(e.to_string()))?;

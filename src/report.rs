@@ -188,3 +188,231 @@ pub fn analysis_text(a: &AnalysisOut) -> String {
     );
     s
 }
+
+/// One stage in the plan report.
+#[derive(Debug, Serialize)]
+pub struct StageOut {
+    /// Push angle, degrees, CCW positive.
+    pub push_deg: f64,
+    /// Its equivalence range, degrees.
+    pub range_deg: [f64; 2],
+    /// Width of the range, degrees.
+    pub range_width_deg: f64,
+    /// Tilt before the push: `cw` (to the right stop) or `ccw`.
+    pub tilt: &'static str,
+    /// Tilt angle, degrees.
+    pub tilt_deg: f64,
+    /// The stop the push uses.
+    pub stop: &'static str,
+    /// Possible orientations before, degrees.
+    pub before_deg: Vec<f64>,
+    /// Possible orientations after the catch, degrees.
+    pub after_deg: Vec<f64>,
+    /// Hull edges of `before_deg`.
+    pub before_edges: Vec<usize>,
+    /// Hull edges of `after_deg`.
+    pub after_edges: Vec<usize>,
+    /// Smallest distance from any possible `s - alpha` to a divergent
+    /// orientation, degrees.
+    pub divergent_clearance_deg: f64,
+    /// Smallest stability margin of the possible edges.
+    pub stability_margin: f64,
+    /// Warnings, as text.
+    pub warnings: Vec<String>,
+}
+
+/// `onejoc plan --json`.
+#[derive(Debug, Serialize)]
+pub struct PlanOut {
+    /// Whether a plan was found.
+    pub orientable: bool,
+    /// Why not, when not.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+    /// Part name.
+    pub part: String,
+    /// Planner used.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub planner: Option<crate::plan::Planner>,
+    /// Allowed push range, degrees.
+    pub push_range_deg: [f64; 2],
+    /// Minimum range width, degrees.
+    pub min_range_deg: f64,
+    /// Tilt cap, degrees.
+    pub tilt_cap_deg: f64,
+    /// Symmetry period, degrees.
+    pub period_deg: f64,
+    /// Orientations after the initial catch.
+    pub initial_deg: Vec<f64>,
+    /// The stages.
+    pub stages: Vec<StageOut>,
+    /// Final orientation, degrees.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub final_deg: Option<f64>,
+    /// Final hull edge.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub final_edge: Option<usize>,
+    /// Final tilt, `cw` or `ccw`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub final_tilt: Option<&'static str>,
+    /// Final tilt angle, degrees.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub final_tilt_deg: Option<f64>,
+    /// The stop the part ends against.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub final_stop: Option<&'static str>,
+    /// Warnings on the final tilt.
+    pub final_warnings: Vec<String>,
+    /// Remarks.
+    pub notes: Vec<String>,
+}
+
+/// Build the plan report.
+pub fn plan_report(
+    part: &Part,
+    pf: &PushFunction,
+    opts: &crate::plan::PlanOptions,
+    outcome: &crate::plan::PlanOutcome,
+) -> PlanOut {
+    use crate::plan::{PlanOutcome, degs, sdeg};
+    let mut out = PlanOut {
+        orientable: false,
+        reason: None,
+        part: part.name.clone(),
+        planner: None,
+        push_range_deg: opts.push_range_deg,
+        min_range_deg: opts.min_range_deg,
+        tilt_cap_deg: opts.tilt_cap_deg,
+        period_deg: r9(deg(pf.period())),
+        initial_deg: degs(pf, &(0..pf.classes()).collect::<Vec<_>>()),
+        stages: vec![],
+        final_deg: None,
+        final_edge: None,
+        final_tilt: None,
+        final_tilt_deg: None,
+        final_stop: None,
+        final_warnings: vec![],
+        notes: vec![],
+    };
+    match outcome {
+        PlanOutcome::NotOrientable { reason } | PlanOutcome::SearchLimit { reason, .. } => {
+            out.reason = Some(reason.clone());
+        }
+        PlanOutcome::Plan(p) => {
+            out.orientable = true;
+            out.planner = Some(p.planner);
+            out.stages = p
+                .stages
+                .iter()
+                .map(|s| StageOut {
+                    push_deg: sdeg(s.push),
+                    range_deg: [
+                        crate::angle::sdeg_of(s.range.0),
+                        crate::angle::sdeg_of(s.range.1),
+                    ],
+                    range_width_deg: r9(deg(s.width())),
+                    tilt: s.tilt.as_str(),
+                    tilt_deg: r9(deg(s.tilt_angle)),
+                    stop: s.tilt.stop().as_str(),
+                    before_deg: degs(pf, &s.before),
+                    after_deg: degs(pf, &s.after),
+                    before_edges: s.before.iter().map(|&j| pf.stable[j].edge).collect(),
+                    after_edges: s.after.iter().map(|&j| pf.stable[j].edge).collect(),
+                    divergent_clearance_deg: r9(deg(s.clearance)),
+                    stability_margin: r9(s.margin),
+                    warnings: s.warnings.iter().map(|w| w.to_string()).collect(),
+                })
+                .collect();
+            out.final_deg = Some(out_deg(pf.stable[p.final_stable].angle));
+            out.final_edge = Some(pf.stable[p.final_stable].edge);
+            out.final_tilt = Some(p.final_tilt.as_str());
+            out.final_tilt_deg = Some(r9(deg(p.final_tilt_angle)));
+            out.final_stop = Some(p.final_tilt.stop().as_str());
+            out.final_warnings = p.final_warnings.iter().map(|w| w.to_string()).collect();
+            out.notes = p.notes.clone();
+        }
+    }
+    out
+}
+
+fn fmt_degs(v: &[f64]) -> String {
+    let s: Vec<String> = v.iter().map(|d| format!("{d:.3}°")).collect();
+    format!("{{{}}}", s.join(", "))
+}
+
+/// The human-readable plan: a numbered list of steps.
+pub fn plan_text(p: &PlanOut) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{}: pushes in ({}°, {}°), minimum range {}°, tilt cap {}°",
+        p.part, p.push_range_deg[0], p.push_range_deg[1], p.min_range_deg, p.tilt_cap_deg
+    );
+    if !p.orientable {
+        let _ = writeln!(
+            s,
+            "not orientable: {}",
+            p.reason.as_deref().unwrap_or("no plan found")
+        );
+        return s;
+    }
+    let _ = writeln!(s, "{} stages (period {}°)", p.stages.len(), p.period_deg);
+    let _ = writeln!(s);
+    let mut n = 1;
+    let _ = writeln!(
+        s,
+        "{n:>3}. catch at 0°                  -> {}",
+        fmt_degs(&p.initial_deg)
+    );
+    for (k, st) in p.stages.iter().enumerate() {
+        n += 1;
+        let _ = writeln!(
+            s,
+            "{n:>3}. tilt {:<3} {:>6.2}° to the {} stop",
+            st.tilt, st.tilt_deg, st.stop
+        );
+        n += 1;
+        let _ = writeln!(
+            s,
+            "{n:>3}. push {:>8.3}°  (range {:.3}° .. {:.3}°, width {:.3}°, clearance {:.3}°)",
+            st.push_deg,
+            st.range_deg[0],
+            st.range_deg[1],
+            st.range_width_deg,
+            st.divergent_clearance_deg
+        );
+        n += 1;
+        let _ = writeln!(
+            s,
+            "{n:>3}. catch at 0°                  -> {}",
+            fmt_degs(&st.after_deg)
+        );
+        for w in &st.warnings {
+            let _ = writeln!(s, "     ! stage {}: {w}", k + 1);
+        }
+    }
+    n += 1;
+    let _ = writeln!(
+        s,
+        "{n:>3}. tilt {:<3} {:>6.2}° to the {} stop",
+        p.final_tilt.unwrap_or("cw"),
+        p.final_tilt_deg.unwrap_or(0.0),
+        p.final_stop.unwrap_or("right")
+    );
+    for w in &p.final_warnings {
+        let _ = writeln!(s, "     ! final tilt: {w}");
+    }
+    let _ = writeln!(s);
+    let _ = writeln!(
+        s,
+        "final: resting on hull edge {} at {:.3}° against the {} stop",
+        p.final_edge.unwrap_or(0),
+        p.final_deg.unwrap_or(0.0),
+        p.final_stop.unwrap_or("right")
+    );
+    for note in &p.notes {
+        let _ = writeln!(s, "note: {note}");
+    }
+    s
+}

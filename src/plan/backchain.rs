@@ -1,0 +1,173 @@
+//! Goldberg's backchaining over arcs of stable orientations, for minimum
+//! range 0 (Goldberg 1993; DOMAIN.md, "The planner's rule").
+//!
+//! Backwards from the single orientations: an arc `A` of consecutive stable
+//! orientations (classes, on the circle modulo the symmetry period `T`) has
+//! as preimage under a catch the open interval `I_A` from the divergent
+//! orientation before its first class to the one after its last. A push
+//! `alpha` followed by a catch sends an arc `B` into `A` iff `B - alpha`
+//! lies inside `I_A` (modulo `T`), i.e. iff `alpha` lies in an open interval
+//! of width `|I_A| - span(B)`, shifted by multiples of `T` and intersected
+//! with the allowed push range. The arcs so reached are exact backward sets:
+//! a set of orientations is solvable in `n` stages iff it lies in an arc
+//! solvable in `n` stages. For each start class only the longest solvable
+//! arc matters, so each layer is `O(q^2 log q)` for `q` classes.
+
+use super::{Plan, PlanOptions, Planner, allowed_range, apply, assemble, equivalence_ranges};
+use crate::angle;
+use crate::mechanics::PushFunction;
+
+/// Why backchaining found no plan.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BackchainError {
+    /// No arc grows to the full set with pushes in the allowed range.
+    #[error("no plan exists with pushes in the allowed range")]
+    NotOrientable,
+    /// The forward reconstruction did not follow the backward layers
+    /// (a numerical corner case; it should not happen).
+    #[error("backchaining could not rebuild the plan forwards")]
+    Reconstruction,
+}
+
+/// Arc geometry on the unwrapped circle of classes.
+struct Arcs {
+    q: usize,
+    t: f64,
+    s: Vec<f64>,
+    bl: Vec<f64>,
+    br: Vec<f64>,
+    allowed: (f64, f64),
+}
+
+impl Arcs {
+    fn new(pf: &PushFunction, opts: &PlanOptions) -> Arcs {
+        let q = pf.classes();
+        let st = &pf.stable[..q];
+        Arcs {
+            q,
+            t: pf.period(),
+            s: st.iter().map(|e| e.angle).collect(),
+            bl: st
+                .iter()
+                .map(|e| angle::ccw_dist(e.basin.0, e.angle))
+                .collect(),
+            br: st
+                .iter()
+                .map(|e| angle::ccw_dist(e.angle, e.basin.1))
+                .collect(),
+            allowed: allowed_range(opts),
+        }
+    }
+
+    /// Unwrapped angle of class index `j` (any `j >= 0`).
+    fn at(&self, j: usize) -> f64 {
+        self.s[j % self.q] + (j / self.q) as f64 * self.t
+    }
+
+    /// The widest open interval of pushes, within the allowed range, that
+    /// sends arc `(b, lb)` into arc `(a, la)`.
+    fn feasible(&self, b: usize, lb: usize, a: usize, la: usize) -> Option<(f64, f64)> {
+        let last_a = a + la - 1;
+        let dl = self.at(a) - self.bl[a % self.q];
+        let dr = self.at(last_a) + self.br[last_a % self.q];
+        let x = self.at(b + lb - 1) - dr;
+        let y = self.at(b) - dl;
+        if y - x <= 0.0 {
+            return None;
+        }
+        let (lo, hi) = self.allowed;
+        let mut z = ((x - hi) / self.t).floor() + 1.0;
+        let mut best: Option<(f64, f64)> = None;
+        while y - z * self.t > lo {
+            let (u, v) = ((x - z * self.t).max(lo), (y - z * self.t).min(hi));
+            if v > u && best.is_none_or(|(bu, bv)| v - u > bv - bu) {
+                best = Some((u, v));
+            }
+            z += 1.0;
+        }
+        best
+    }
+}
+
+/// The backward layers: `layers[n][b]` is the length of the longest arc
+/// starting at class `b` that `n` stages can collapse to one orientation.
+/// Ends at the first layer with a full-length arc.
+fn layers(ar: &Arcs) -> Result<Vec<Vec<usize>>, BackchainError> {
+    let q = ar.q;
+    let mut layers = vec![vec![1usize; q]];
+    loop {
+        let prev = layers.last().cloned().unwrap_or_default();
+        if prev.contains(&q) {
+            return Ok(layers);
+        }
+        let mut next = prev.clone();
+        for (b, nb) in next.iter_mut().enumerate() {
+            for (a, &la) in prev.iter().enumerate() {
+                let (mut lo, mut hi) = (*nb, q);
+                while lo < hi {
+                    let mid = (lo + hi).div_ceil(2);
+                    if ar.feasible(b, mid, a, la).is_some() {
+                        lo = mid;
+                    } else {
+                        hi = mid - 1;
+                    }
+                }
+                *nb = lo;
+            }
+        }
+        if next == prev {
+            return Err(BackchainError::NotOrientable);
+        }
+        layers.push(next);
+    }
+}
+
+/// Length of the shortest plan (minimum range 0), or `None` if none exists
+/// with pushes in the allowed range.
+pub fn backchain_length(pf: &PushFunction, opts: &PlanOptions) -> Option<usize> {
+    let ar = Arcs::new(pf, opts);
+    layers(&ar).ok().map(|l| l.len() - 1)
+}
+
+/// A shortest plan with minimum range 0 by backchaining, rebuilt forwards:
+/// at each stage the widest push interval that sends the current set into
+/// an arc solvable in one stage fewer, and within it the widest equivalence
+/// range's midpoint.
+pub fn plan_backchain(pf: &PushFunction, opts: &PlanOptions) -> Result<Plan, BackchainError> {
+    let ar = Arcs::new(pf, opts);
+    let q = ar.q;
+    let layers = layers(&ar)?;
+    let n = layers.len() - 1;
+    let mut cur: Vec<usize> = (0..q).collect();
+    let mut pushes = Vec::with_capacity(n);
+    for k in (1..=n).rev() {
+        let target = &layers[k - 1];
+        let mut best: Option<(f64, f64)> = None;
+        for &b in &cur {
+            let lb = cur.iter().map(|&c| (c + q - b) % q).max().unwrap_or(0) + 1;
+            for (a, &la) in target.iter().enumerate() {
+                if let Some((u, v)) = ar.feasible(b, lb, a, la)
+                    && best.is_none_or(|(bu, bv)| v - u > bv - bu)
+                {
+                    best = Some((u, v));
+                }
+            }
+        }
+        let (u, v) = best.ok_or(BackchainError::Reconstruction)?;
+        // The widest equivalence range inside the feasible interval.
+        let alpha = equivalence_ranges(pf, &cur, (u, v))
+            .into_iter()
+            .max_by(|x, y| (x.1 - x.0).total_cmp(&(y.1 - y.0)))
+            .map(|(x, y)| 0.5 * (x + y))
+            .ok_or(BackchainError::Reconstruction)?;
+        cur = apply(pf, &cur, alpha)
+            .ok_or(BackchainError::Reconstruction)?
+            .to_vec();
+        pushes.push(alpha);
+    }
+    let zero = PlanOptions {
+        min_range_deg: 0.0,
+        ..opts.clone()
+    };
+    assemble(pf, &pushes, &zero, Planner::Backchain).ok_or(BackchainError::Reconstruction)
+}

@@ -1,0 +1,191 @@
+//! Plan files (TOML): the part's path and content hash, the options, the
+//! stages and the final orientation.
+
+use std::path::{Component, Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use super::{Plan, PlanOptions, Planner, degs};
+use crate::angle::{deg, out_deg, round_deg, sdeg_of};
+use crate::mechanics::PushFunction;
+use crate::mechanics::tilt::{Stop, TiltDir};
+
+/// A saved plan.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlanFile {
+    /// The part file, relative to the plan file's folder.
+    pub part: String,
+    /// SHA-256 of the part file's bytes when the plan was saved.
+    pub part_sha256: String,
+    /// The part's name.
+    pub part_name: String,
+    /// Which planner made the plan.
+    pub planner: Planner,
+    /// Planner options.
+    pub options: PlanOptions,
+    /// The stages.
+    #[serde(default)]
+    pub stages: Vec<StageFile>,
+    /// The final tilt and orientation.
+    #[serde(rename = "final")]
+    pub fin: FinalFile,
+}
+
+/// One saved stage.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StageFile {
+    /// Push angle, degrees, CCW positive.
+    pub push_deg: f64,
+    /// Its equivalence range, degrees.
+    pub range_deg: [f64; 2],
+    /// Tilt before the push.
+    pub tilt: TiltDir,
+    /// Tilt angle, degrees.
+    pub tilt_deg: f64,
+    /// Possible orientations before, degrees.
+    pub before_deg: Vec<f64>,
+    /// Possible orientations after the catch, degrees.
+    pub after_deg: Vec<f64>,
+}
+
+/// The saved end of the plan.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FinalFile {
+    /// Final orientation, degrees.
+    pub orientation_deg: f64,
+    /// Hull edge the part rests on.
+    pub edge: usize,
+    /// The stop it ends against.
+    pub stop: Stop,
+    /// The final tilt.
+    pub tilt: TiltDir,
+    /// Final tilt angle, degrees.
+    pub tilt_deg: f64,
+}
+
+/// SHA-256 of bytes, lower-case hex.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+impl PlanFile {
+    /// The saved form of `plan` for the part file at `part_rel` (relative to
+    /// the plan's folder) with content `part_bytes`.
+    pub fn from_plan(
+        plan: &Plan,
+        pf: &PushFunction,
+        part_name: &str,
+        part_rel: &str,
+        part_bytes: &[u8],
+    ) -> PlanFile {
+        PlanFile {
+            part: part_rel.to_string(),
+            part_sha256: sha256_hex(part_bytes),
+            part_name: part_name.to_string(),
+            planner: plan.planner,
+            options: plan.options.clone(),
+            stages: plan
+                .stages
+                .iter()
+                .map(|s| StageFile {
+                    push_deg: sdeg_of(s.push),
+                    range_deg: [sdeg_of(s.range.0), sdeg_of(s.range.1)],
+                    tilt: s.tilt,
+                    tilt_deg: round_deg(deg(s.tilt_angle)),
+                    before_deg: degs(pf, &s.before),
+                    after_deg: degs(pf, &s.after),
+                })
+                .collect(),
+            fin: FinalFile {
+                orientation_deg: out_deg(pf.stable[plan.final_stable].angle),
+                edge: pf.stable[plan.final_stable].edge,
+                stop: plan.final_tilt.stop(),
+                tilt: plan.final_tilt,
+                tilt_deg: round_deg(deg(plan.final_tilt_angle)),
+            },
+        }
+    }
+
+    /// As TOML text, with a header comment.
+    pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
+        let body = toml::to_string(self)?;
+        Ok(format!(
+            "# onejoc plan for {} ({} stages). Check it with: onejoc check <this file>\n{body}",
+            self.part_name,
+            self.stages.len()
+        ))
+    }
+
+    /// Parse a plan file's text.
+    pub fn from_toml(text: &str) -> Result<PlanFile, toml::de::Error> {
+        toml::from_str(text)
+    }
+}
+
+/// `to` relative to the folder `from_dir` (both made absolute against the
+/// current directory first), e.g. `../parts/x.toml`.
+pub fn relative_path(from_dir: &Path, to: &Path) -> PathBuf {
+    let abs = |p: &Path| -> PathBuf {
+        let p = if p.is_absolute() {
+            p.to_path_buf()
+        } else {
+            std::env::current_dir().unwrap_or_default().join(p)
+        };
+        // Normalize `.` and `..` lexically.
+        let mut out = PathBuf::new();
+        for c in p.components() {
+            match c {
+                Component::CurDir => {}
+                Component::ParentDir => {
+                    out.pop();
+                }
+                other => out.push(other.as_os_str()),
+            }
+        }
+        out
+    };
+    let (f, t) = (abs(from_dir), abs(to));
+    let fc: Vec<_> = f.components().collect();
+    let tc: Vec<_> = t.components().collect();
+    let common = fc.iter().zip(tc.iter()).take_while(|(a, b)| a == b).count();
+    let mut out = PathBuf::new();
+    for _ in common..fc.len() {
+        out.push("..");
+    }
+    for c in &tc[common..] {
+        out.push(c.as_os_str());
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn relative_paths() {
+        assert_eq!(
+            relative_path(Path::new("/a/plans"), Path::new("/a/parts/x.toml")),
+            PathBuf::from("../parts/x.toml")
+        );
+        assert_eq!(
+            relative_path(Path::new("/a"), Path::new("/a/x.toml")),
+            PathBuf::from("x.toml")
+        );
+    }
+
+    #[test]
+    fn hash_is_sha256() {
+        assert_eq!(
+            sha256_hex(b"abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+        );
+    }
+}

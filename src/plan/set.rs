@@ -1,0 +1,88 @@
+//! Compact sets of stable orientations (bitsets over symmetry classes).
+
+/// A set of symmetry classes of stable orientations, as a bitset.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ClassSet {
+    words: Box<[u64]>,
+}
+
+impl ClassSet {
+    /// The empty set over `n` classes.
+    pub fn empty(n: usize) -> ClassSet {
+        ClassSet {
+            words: vec![0; n.div_ceil(64).max(1)].into_boxed_slice(),
+        }
+    }
+
+    /// The set of all `n` classes.
+    pub fn full(n: usize) -> ClassSet {
+        let mut s = ClassSet::empty(n);
+        for i in 0..n {
+            s.insert(i);
+        }
+        s
+    }
+
+    /// Add class `i`.
+    pub fn insert(&mut self, i: usize) {
+        if let Some(w) = self.words.get_mut(i / 64) {
+            *w |= 1 << (i % 64);
+        }
+    }
+
+    /// Whether class `i` is in the set.
+    pub fn contains(&self, i: usize) -> bool {
+        self.words
+            .get(i / 64)
+            .is_some_and(|w| w & (1 << (i % 64)) != 0)
+    }
+
+    /// Number of classes in the set.
+    pub fn len(&self) -> usize {
+        self.words.iter().map(|w| w.count_ones() as usize).sum()
+    }
+
+    /// Whether the set is empty.
+    pub fn is_empty(&self) -> bool {
+        self.words.iter().all(|w| *w == 0)
+    }
+
+    /// The classes in increasing order.
+    pub fn iter(&self) -> impl Iterator<Item = usize> + '_ {
+        self.words.iter().enumerate().flat_map(|(k, &w)| {
+            let mut w = w;
+            std::iter::from_fn(move || {
+                if w == 0 {
+                    return None;
+                }
+                let b = w.trailing_zeros() as usize;
+                w &= w - 1;
+                Some(k * 64 + b)
+            })
+        })
+    }
+
+    /// The classes as a vector.
+    pub fn to_vec(&self) -> Vec<usize> {
+        self.iter().collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bitset_basics() {
+        let mut s = ClassSet::empty(130);
+        assert!(s.is_empty());
+        for i in [0, 5, 63, 64, 129] {
+            s.insert(i);
+        }
+        assert_eq!(s.len(), 5);
+        assert_eq!(s.to_vec(), vec![0, 5, 63, 64, 129]);
+        assert!(s.contains(64) && !s.contains(65));
+        assert_eq!(ClassSet::full(70).len(), 70);
+        assert!(!s.contains(10_000));
+    }
+}
