@@ -74,15 +74,8 @@ pub enum PlannerArg {
 #[derive(Debug, Clone, Args)]
 pub struct PlanArgs {
     /// Allowed push angles LO,HI in degrees (-180 <= LO < HI <= 180).
-    #[arg(
-        long,
-        value_name = "LO,HI",
-        value_delimiter = ',',
-        num_args = 2,
-        allow_hyphen_values = true,
-        conflicts_with = "preset"
-    )]
-    pub push_range: Option<Vec<f64>>,
+    #[arg(long, value_name = "LO,HI", value_parser = parse_range, allow_hyphen_values = true, conflicts_with = "preset")]
+    pub push_range: Option<[f64; 2]>,
     /// A named push range: full (-180,180), half (-90,90), right [0,180), left (-180,0].
     #[arg(long, value_enum)]
     pub preset: Option<Preset>,
@@ -114,7 +107,7 @@ impl PlanArgs {
     /// The planner options these flags give.
     pub fn options(&self) -> PlanOptions {
         let range = match (&self.push_range, self.preset) {
-            (Some(v), _) if v.len() == 2 => [v[0], v[1]],
+            (Some(v), _) => *v,
             (_, Some(p)) => {
                 let (lo, hi) = p.range_deg();
                 [lo, hi]
@@ -127,5 +120,18 @@ impl PlanArgs {
             tilt_cap_deg: self.tilt_cap,
             max_states: self.max_states.max(1),
         }
+    }
+}
+
+/// Parse `LO,HI` (degrees).
+fn parse_range(s: &str) -> Result<[f64; 2], String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    match parts.as_slice() {
+        [a, b] => {
+            let lo: f64 = a.parse().map_err(|_| format!("{a:?} is not a number"))?;
+            let hi: f64 = b.parse().map_err(|_| format!("{b:?} is not a number"))?;
+            Ok([lo, hi])
+        }
+        _ => Err("write the range as LO,HI in degrees, e.g. -90,90".into()),
     }
 }

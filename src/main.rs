@@ -37,13 +37,13 @@ fn print_diagnostic(d: &dyn Diagnostic) {
 }
 
 enum Failure {
-    Part(PartFileError),
+    Part(Box<PartFileError>),
     Message(String),
 }
 
 impl From<PartFileError> for Failure {
     fn from(e: PartFileError) -> Self {
-        Failure::Part(e)
+        Failure::Part(Box::new(e))
     }
 }
 
@@ -252,7 +252,7 @@ fn main() -> ExitCode {
     match run(cli) {
         Ok(code) => code,
         Err(Failure::Part(e)) => {
-            print_diagnostic(&e);
+            print_diagnostic(e.as_ref());
             ExitCode::from(1)
         }
         Err(Failure::Message(m)) => {

@@ -281,7 +281,7 @@ impl PushFunction {
         (1..=m)
             .rev()
             .find(|&k| {
-                if m % k != 0 {
+                if !m.is_multiple_of(k) {
                     return false;
                 }
                 let q = m / k;

@@ -10,6 +10,10 @@
 //! Every error names the file, the line and column, shows the line with a
 //! caret (through `miette`) and says what to fix.
 
+// A part file error carries the file's text for the caret display; it is made
+// once per failed load, so its size on the stack does not matter.
+#![allow(clippy::result_large_err)]
+
 use std::ops::Range;
 use std::path::Path;
 

@@ -71,9 +71,10 @@ pub fn check_plan(pf: &PushFunction, plan: &PlanFile, part_sha256: &str) -> Chec
         let k = i + 1;
         let alpha = rad(st.push_deg);
         let [lo, hi] = plan.options.push_range_deg;
-        if !(st.push_deg > lo - 1e-9 && st.push_deg < hi + 1e-9)
-            || !(-180.0..=180.0).contains(&st.push_deg)
-        {
+        let in_range = st.push_deg > lo - 1e-9
+            && st.push_deg < hi + 1e-9
+            && (-180.0..=180.0).contains(&st.push_deg);
+        if !in_range {
             return fail(
                 k,
                 format!("push {}° is outside the plan's push range", st.push_deg),

@@ -154,17 +154,15 @@ mod tests {
     #[test]
     fn validation() {
         assert!(PlanOptions::default().validate().is_ok());
-        let mut o = PlanOptions::default();
-        o.push_range_deg = [10.0, -10.0];
-        assert!(o.validate().is_err());
-        o.push_range_deg = [-200.0, 10.0];
-        assert!(o.validate().is_err());
-        let mut o = PlanOptions::default();
-        o.min_range_deg = f64::NAN;
-        assert!(o.validate().is_err());
-        let mut o = PlanOptions::default();
-        o.tilt_cap_deg = 90.0;
-        assert!(o.validate().is_err());
+        let with = |f: fn(&mut PlanOptions)| {
+            let mut o = PlanOptions::default();
+            f(&mut o);
+            o.validate()
+        };
+        assert!(with(|o| o.push_range_deg = [10.0, -10.0]).is_err());
+        assert!(with(|o| o.push_range_deg = [-200.0, 10.0]).is_err());
+        assert!(with(|o| o.min_range_deg = f64::NAN).is_err());
+        assert!(with(|o| o.tilt_cap_deg = 90.0).is_err());
         assert_eq!(
             PlanOptions::with_preset(Preset::Right).range_text(),
             "[0°, 180°)"

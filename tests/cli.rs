@@ -1,0 +1,357 @@
+//! The command line, run as a user would: every shipped part, every kind of
+//! bad input (exit status, message, never a panic), plans and checks.
+
+use std::path::Path;
+
+use assert_cmd::Command;
+use serde_json::Value;
+
+fn onejoc() -> Command {
+    Command::cargo_bin("onejoc").unwrap()
+}
+
+fn part_files() -> Vec<std::path::PathBuf> {
+    let mut v: Vec<_> = std::fs::read_dir("parts")
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn analyze_every_shipped_part() {
+    for p in part_files() {
+        let out = onejoc()
+            .args(["analyze", "--json"])
+            .arg(&p)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}: {}",
+            p.display(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+        let stable = v["stable"].as_array().unwrap();
+        assert_eq!(stable.len(), v["divergent_deg"].as_array().unwrap().len());
+        assert!(!stable.is_empty());
+        let text = onejoc().arg("analyze").arg(&p).output().unwrap();
+        assert!(text.status.success());
+        assert!(String::from_utf8_lossy(&text.stdout).contains("push function"));
+    }
+}
+
+#[test]
+fn analyze_json_matches_the_issue_example() {
+    let out = onejoc()
+        .args(["analyze", "--json", "parts/right_triangle.toml"])
+        .output()
+        .unwrap();
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["name"], "right triangle");
+    assert_eq!(v["center"], serde_json::json!([20.0, 10.0]));
+    assert_eq!(
+        v["hull"],
+        serde_json::json!([[0.0, 0.0], [60.0, 0.0], [0.0, 30.0]])
+    );
+    let close = |x: &Value, y: f64| (x.as_f64().unwrap() - y).abs() < 1e-4;
+    let s = &v["stable"];
+    assert_eq!(s[0]["edge"], 1);
+    assert!(close(&s[0]["angle_deg"], 63.4349));
+    assert!(close(&s[0]["basin_deg"][0], 345.9638) && close(&s[0]["basin_deg"][1], 135.0));
+    assert_eq!(s[1]["edge"], 2);
+    assert!(close(&s[1]["angle_deg"], 180.0));
+    assert_eq!(s[2]["edge"], 0);
+    assert!(close(&s[2]["basin_deg"][0], 206.5651) && close(&s[2]["basin_deg"][1], 345.9638));
+    assert!(close(&v["divergent_deg"][2], 345.9638));
+    assert_eq!(v["period_deg"], 360.0);
+    assert_eq!(v["metastable_deg"], serde_json::json!([]));
+    assert!(v["diagram"].as_str().unwrap().starts_with('o'));
+}
+
+/// Run `analyze` on a bad file: exit 1 (never 101), the message and the line.
+fn bad(name: &str, text: &str, expect: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join(name);
+    std::fs::write(&path, text).unwrap();
+    let out = onejoc()
+        .arg("analyze")
+        .arg(&path)
+        .env("NO_COLOR", "1")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1), "{name}: {:?}", out);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(err.contains(name), "{name}: no file name in {err}");
+    for e in expect {
+        assert!(err.contains(e), "{name}: expected {e:?} in:\n{err}");
+    }
+}
+
+#[test]
+fn bad_part_files_get_clear_errors() {
+    bad(
+        "not_toml.toml",
+        "vertices = [[0, 0], [1, 0]\n",
+        &["not_toml.toml:", "fix the TOML syntax"],
+    );
+    bad(
+        "wrong_type.toml",
+        "vertices = [[0, 0], [60, \"a\"], [0, 30]]\n",
+        &["wrong_type.toml:1:"],
+    );
+    bad(
+        "missing.toml",
+        "name = \"x\"\n",
+        &["missing field `vertices`"],
+    );
+    bad(
+        "unknown.toml",
+        "vertices = [[0, 0], [60, 0], [0, 30]]\ncentre = [1, 1]\n",
+        &["unknown.toml:2:1", "unknown field `centre`"],
+    );
+    bad(
+        "two.toml",
+        "vertices = [[0, 0], [60, 0]]\n",
+        &["at least 3 vertices"],
+    );
+    bad(
+        "three_numbers.toml",
+        "vertices = [[0, 0], [60, 0, 5], [0, 30]]\n",
+        &["vertex 1 has 3 numbers", "[x, y]"],
+    );
+    bad(
+        "nan.toml",
+        "vertices = [\n  [0, 0],\n  [60, nan],\n  [0, 30],\n]\n",
+        &["nan.toml:3:3", "not a finite number"],
+    );
+    bad(
+        "huge.toml",
+        "vertices = [[0, 0], [6e10, 0], [0, 30]]\n",
+        &["beyond the limit of 1e9"],
+    );
+    bad(
+        "repeat.toml",
+        "vertices = [\n  [0, 0],\n  [60, 0],\n  [60, 0],\n  [0, 30],\n]\n",
+        &["repeat.toml:4:3", "vertex 2 repeats vertex 1"],
+    );
+    bad(
+        "closed.toml",
+        "vertices = [[0, 0], [60, 0], [0, 30], [0, 0]]\n",
+        &["do not repeat the first vertex"],
+    );
+    bad(
+        "collinear.toml",
+        "vertices = [[0, 0], [1, 1], [2, 2], [5, 5]]\n",
+        &["collinear"],
+    );
+    bad(
+        "thin.toml",
+        "vertices = [[0, 0], [100, 0], [50, 1e-8]]\n",
+        &["no area"],
+    );
+    bad(
+        "bowtie.toml",
+        "vertices = [\n  [0, 0],\n  [10, 10],\n  [10, 0],\n  [0, 10],\n]\n",
+        &["intersects itself", "bowtie.toml:2:"],
+    );
+    bad(
+        "outside.toml",
+        "vertices = [[0, 0], [60, 0], [0, 30]]\ncenter = [50, 20]\n",
+        &["outside.toml:2:10", "not strictly inside", "move `center`"],
+    );
+    bad(
+        "on_edge.toml",
+        "vertices = [[0, 0], [60, 0], [0, 30]]\ncenter = [30, 0]\n",
+        &["not strictly inside"],
+    );
+    bad("empty.toml", "", &["missing field `vertices`"]);
+    bad("binary.toml", "\u{0}\u{1}\u{2}garbage", &["binary.toml"]);
+}
+
+#[test]
+fn missing_file_is_an_error_not_a_panic() {
+    let out = onejoc()
+        .args(["analyze", "does/not/exist.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read the part file"));
+}
+
+#[test]
+fn plan_json_for_the_triangle() {
+    let out = onejoc()
+        .args(["plan", "--json", "parts/right_triangle.toml"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["orientable"], true);
+    assert_eq!(v["push_range_deg"], serde_json::json!([-180.0, 180.0]));
+    assert_eq!(v["min_range_deg"], 5.0);
+    let st = v["stages"].as_array().unwrap();
+    assert_eq!(st.len(), 2);
+    assert_eq!(st[0]["before_deg"].as_array().unwrap().len(), 3);
+    assert!(st[0]["tilt"] == "cw" || st[0]["tilt"] == "ccw");
+    assert!(v["final_deg"].is_number());
+    assert!(v["final_tilt"] == "cw" || v["final_tilt"] == "ccw");
+}
+
+#[test]
+fn not_orientable_is_an_answer() {
+    let out = onejoc()
+        .args(["plan", "--json", "--preset", "half", "parts/half_turn.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["orientable"], false);
+    assert!(
+        v["reason"]
+            .as_str()
+            .unwrap()
+            .contains("1-stage plan exists with the full range")
+    );
+    let out = onejoc()
+        .args(["plan", "--push-range=-90,90", "parts/half_turn.toml"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&out.stdout).contains("not orientable"));
+}
+
+#[test]
+fn bad_plan_options_are_errors() {
+    for args in [
+        vec!["--push-range=90,-90"],
+        vec!["--min-range", "-1"],
+        vec!["--tilt-cap", "95"],
+        vec!["--planner", "backchain"],
+    ] {
+        let out = onejoc()
+            .arg("plan")
+            .args(&args)
+            .arg("parts/right_triangle.toml")
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).starts_with("error:"));
+    }
+    let out = onejoc()
+        .args(["plan", "--push-range=1", "parts/right_triangle.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn backchain_planner_from_the_cli() {
+    let out = onejoc()
+        .args([
+            "plan",
+            "--json",
+            "--planner",
+            "backchain",
+            "--min-range",
+            "0",
+            "parts/octagon.toml",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["planner"], "backchain");
+    let bfs = onejoc()
+        .args([
+            "plan",
+            "--json",
+            "--min-range",
+            "0",
+            "--planner",
+            "bfs",
+            "parts/octagon.toml",
+        ])
+        .output()
+        .unwrap();
+    let w: Value = serde_json::from_slice(&bfs.stdout).unwrap();
+    assert_eq!(
+        v["stages"].as_array().unwrap().len(),
+        w["stages"].as_array().unwrap().len()
+    );
+}
+
+#[test]
+fn every_part_has_a_valid_saved_plan() {
+    for p in part_files() {
+        let plan = Path::new("plans").join(p.file_name().unwrap());
+        assert!(plan.exists(), "no plan for {}", p.display());
+        let out = onejoc().arg("check").arg(&plan).output().unwrap();
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}: {}",
+            plan.display(),
+            String::from_utf8_lossy(&out.stdout)
+        );
+        assert!(String::from_utf8_lossy(&out.stdout).starts_with("valid"));
+    }
+}
+
+#[test]
+fn save_then_check_then_change_the_part() {
+    let dir = tempfile::tempdir().unwrap();
+    let part = dir.path().join("tri.toml");
+    std::fs::write(&part, "vertices = [[0, 0], [60, 0], [0, 30]]\n").unwrap();
+    let plan = dir.path().join("plans").join("tri.toml");
+    std::fs::create_dir_all(plan.parent().unwrap()).unwrap();
+    let out = onejoc()
+        .arg("plan")
+        .arg(&part)
+        .arg("--out")
+        .arg(&plan)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let text = std::fs::read_to_string(&plan).unwrap();
+    assert!(text.contains("part = \"../tri.toml\""), "{text}");
+    // Still valid.
+    let out = onejoc().arg("check").arg(&plan).output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    // A comment changes the bytes, not the geometry: valid, but changed.
+    std::fs::write(&part, "# edited\nvertices = [[0, 0], [60, 0], [0, 30]]\n").unwrap();
+    let out = onejoc()
+        .args(["check", "--json"])
+        .arg(&plan)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["status"], "valid");
+    assert_eq!(v["part_changed"], true);
+    // A different shape: the plan no longer orients it.
+    std::fs::write(&part, "vertices = [[0, 0], [60, 0], [10, 40]]\n").unwrap();
+    let out = onejoc().args(["check"]).arg(&plan).output().unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(3),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    let s = String::from_utf8_lossy(&out.stdout);
+    assert!(s.starts_with("no longer orients"), "{s}");
+    assert!(s.contains("part file changed"), "{s}");
+    // A broken plan file is an error with its line.
+    std::fs::write(&plan, "part = \"../tri.toml\"\nstages = 3\n").unwrap();
+    let out = onejoc().arg("check").arg(&plan).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+}
+
+#[test]
+fn default_part_parses_and_no_args_prints_it() {
+    let _ = onejoc::default_part();
+    assert!(onejoc::part::parse_part("x", onejoc::DEFAULT_PART_TOML, "x").is_ok());
+}

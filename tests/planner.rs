@@ -1,0 +1,348 @@
+//! Planner tests: known plans, an independent executor, optimality against a
+//! brute-force grid search, and the paper's facts as properties.
+
+mod common;
+
+use std::collections::HashSet;
+use std::f64::consts::TAU;
+
+use common::*;
+use onejoc::angle::{circ_dist, deg, rad};
+use onejoc::mechanics::PushFunction;
+use onejoc::part::{Part, load_part};
+use onejoc::plan::backchain::{backchain_length, plan_backchain};
+use onejoc::plan::bfs::{BfsResult, plan_bfs};
+use onejoc::plan::{Plan, PlanOptions, PlanOutcome, Preset, equivalence_ranges, plan};
+use proptest::prelude::*;
+
+fn load(name: &str) -> (Part, PushFunction) {
+    let part = load_part(std::path::Path::new(&format!("parts/{name}.toml"))).unwrap();
+    let pf = PushFunction::from_part(&part).unwrap();
+    (part, pf)
+}
+
+fn the_plan(pf: &PushFunction, opts: &PlanOptions) -> Plan {
+    match plan(pf, opts) {
+        PlanOutcome::Plan(p) => p,
+        other => panic!("no plan: {other:?}"),
+    }
+}
+
+/// Independent executor: start from every stable orientation found by
+/// sampling the raw vertices, push by each stage's angle, catch by descending
+/// the brute-force radius function, and return the final orientations.
+fn execute_independently(part: &Part, pushes: &[f64]) -> Vec<f64> {
+    let v: Vec<[f64; 2]> = part.outline.iter().map(|p| [p.x, p.y]).collect();
+    let c = [part.center.x, part.center.y];
+    let (mins, _) = extrema(&v, c, 36_000);
+    let mut cur = mins;
+    for &a in pushes {
+        cur = cur.iter().map(|&s| catch(&v, c, s - a)).collect();
+    }
+    cur
+}
+
+/// All final orientations are the same modulo the period.
+fn collapsed(finals: &[f64], period: f64) -> bool {
+    finals.iter().all(|&f| {
+        let d = (f - finals[0]).rem_euclid(period);
+        d.min(period - d) < 1e-6
+    })
+}
+
+#[test]
+fn known_plan_lengths() {
+    let opts = PlanOptions::default();
+    assert_eq!(the_plan(&load("square").1, &opts).stages.len(), 0);
+    assert_eq!(the_plan(&load("hexagon").1, &opts).stages.len(), 0);
+    assert_eq!(the_plan(&load("rectangle").1, &opts).stages.len(), 1);
+    assert_eq!(the_plan(&load("right_triangle").1, &opts).stages.len(), 2);
+    // The paper's Figure 14: two stages with the right half of the fence only.
+    let right = PlanOptions::with_preset(Preset::Right);
+    let p = the_plan(&load("right_triangle").1, &right);
+    assert_eq!(p.stages.len(), 2);
+    assert!(
+        p.stages
+            .iter()
+            .all(|s| s.push > 0.0 && s.push < std::f64::consts::PI)
+    );
+}
+
+#[test]
+fn square_says_it_is_already_oriented() {
+    let p = the_plan(&load("square").1, &PlanOptions::default());
+    assert!(
+        p.notes
+            .iter()
+            .any(|n| n.contains("period 90°") && n.contains("already oriented"))
+    );
+}
+
+#[test]
+fn triangle_first_stage_is_a_true_shortest_first_stage() {
+    let (_, pf) = load("right_triangle");
+    let p = the_plan(&pf, &PlanOptions::default());
+    let s = &p.stages[0];
+    assert_eq!(s.before.len(), 3);
+    // Each stage's range is an exact equivalence range holding its push.
+    for st in &p.stages {
+        let ranges = equivalence_ranges(
+            &pf,
+            &st.before,
+            (-std::f64::consts::PI, std::f64::consts::PI),
+        );
+        assert!(
+            ranges
+                .iter()
+                .any(|r| (r.0 - st.range.0).abs() < 1e-12 && (r.1 - st.range.1).abs() < 1e-12)
+        );
+        assert!((st.push - 0.5 * (st.range.0 + st.range.1)).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn every_shipped_plan_obeys_the_rule_and_executes_independently() {
+    for entry in std::fs::read_dir("parts").unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let part = load_part(&path).unwrap();
+        let pf = PushFunction::from_part(&part).unwrap();
+        let opts = PlanOptions::default();
+        let p = the_plan(&pf, &opts);
+        let w = rad(opts.min_range_deg);
+        for st in &p.stages {
+            // Valid range, at least min width; the push at least half of it
+            // from every cut point and from the ends of the allowed range.
+            assert!(st.width() >= w - 1e-12, "{}", part.name);
+            assert!(
+                st.clearance >= w / 2.0 - 1e-9,
+                "{}: clearance {}",
+                part.name,
+                st.clearance
+            );
+            assert!(st.push - (-std::f64::consts::PI) >= w / 2.0 - 1e-12);
+            assert!(std::f64::consts::PI - st.push >= w / 2.0 - 1e-12);
+        }
+        let pushes: Vec<f64> = p.stages.iter().map(|s| s.push).collect();
+        let finals = execute_independently(&part, &pushes);
+        assert!(collapsed(&finals, pf.period()), "{}: {finals:?}", part.name);
+        assert!(
+            circ_dist(
+                finals[0].rem_euclid(pf.period()),
+                pf.stable[p.final_stable].angle.rem_euclid(pf.period())
+            ) < 1e-6
+                || circ_dist(finals[0], pf.stable[p.final_stable].angle) < 1e-6,
+            "{}",
+            part.name
+        );
+    }
+}
+
+#[test]
+fn half_turn_part_needs_a_push_near_180() {
+    let (_, pf) = load("half_turn");
+    assert_eq!(pf.stable.len(), 2);
+    let half = PlanOptions::with_preset(Preset::Half);
+    assert!(matches!(
+        plan(&pf, &half),
+        PlanOutcome::NotOrientable { .. }
+    ));
+    // With minimum range 0 the only thing left in (-90°, 90°) is a sliver
+    // that the file's 6-decimal coordinates open between the two basins'
+    // CCW ends (exactly equal in the construction): far below any real
+    // fence's precision.
+    let zero_half = PlanOptions {
+        min_range_deg: 0.0,
+        ..half
+    };
+    if let PlanOutcome::Plan(p) = plan(&pf, &zero_half) {
+        assert!(p.stages.iter().any(|s| deg(s.width()) < 1e-4), "{p:?}");
+    }
+    let p = the_plan(&pf, &PlanOptions::default());
+    assert_eq!(p.stages.len(), 1);
+    assert!(
+        deg(p.stages[0].push.abs()) > 135.0,
+        "push {}",
+        deg(p.stages[0].push)
+    );
+}
+
+#[test]
+fn not_orientable_explains_what_would_work() {
+    let (_, pf) = load("half_turn");
+    let PlanOutcome::NotOrientable { reason } = plan(&pf, &PlanOptions::with_preset(Preset::Half))
+    else {
+        panic!()
+    };
+    assert!(
+        reason.contains("no plan with pushes in (-90°, 90°) and 5° minimum range"),
+        "{reason}"
+    );
+    assert!(
+        reason.contains("1-stage plan exists with the full range"),
+        "{reason}"
+    );
+}
+
+#[test]
+fn search_limit_is_reported() {
+    let (_, pf) = load("octagon");
+    let opts = PlanOptions {
+        max_states: 5,
+        ..PlanOptions::default()
+    };
+    assert!(matches!(plan(&pf, &opts), PlanOutcome::SearchLimit { .. }));
+}
+
+/// Brute force: breadth-first over states with a fine grid of push angles,
+/// keeping only grid pushes that the rule allows (at least half the minimum
+/// width from every cut point and from the range ends). Returns the
+/// shortest length found up to `max_depth`.
+fn brute_force_length(
+    pf: &PushFunction,
+    opts: &PlanOptions,
+    step_deg: f64,
+    max_depth: usize,
+) -> Option<usize> {
+    let q = pf.classes();
+    let half_w = rad(opts.min_range_deg) / 2.0;
+    let (lo, hi) = (rad(opts.push_range_deg[0]), rad(opts.push_range_deg[1]));
+    let grid: Vec<f64> = (0..)
+        .map(|k| lo + rad(step_deg) * (k as f64 + 0.5))
+        .take_while(|a| *a < hi)
+        .filter(|a| a - lo >= half_w && hi - a >= half_w)
+        .collect();
+    let start: Vec<usize> = (0..q).collect();
+    if q == 1 {
+        return Some(0);
+    }
+    let mut layer: HashSet<Vec<usize>> = HashSet::from([start]);
+    let mut seen = layer.clone();
+    for depth in 1..=max_depth {
+        let mut next = HashSet::new();
+        for st in &layer {
+            for &a in &grid {
+                let ok = st
+                    .iter()
+                    .all(|&s| pf.divergent_clearance(pf.stable[s].angle - a) >= half_w.max(1e-9));
+                if !ok {
+                    continue;
+                }
+                let mut n: Vec<usize> = st
+                    .iter()
+                    .map(|&s| pf.class_of(pf.push_index(pf.stable[s].angle - a).unwrap()))
+                    .collect();
+                n.sort_unstable();
+                n.dedup();
+                if n.len() == 1 {
+                    return Some(depth);
+                }
+                if seen.insert(n.clone()) {
+                    next.insert(n);
+                }
+            }
+        }
+        layer = next;
+    }
+    None
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(40))]
+
+    #[test]
+    fn bfs_is_optimal_against_a_grid(verts in convex_polygon(7), pick in 0usize..7, t in 0.0f64..0.5) {
+        let base = Part::new("r", &verts, None).unwrap();
+        let c = center_towards(&verts, [base.center.x, base.center.y], pick, t);
+        let part = Part::new("r", &verts, Some(c)).unwrap();
+        let pf = PushFunction::from_part(&part).unwrap();
+        prop_assume!(pf.classes() <= 6);
+        let opts = PlanOptions::default();
+        if let BfsResult::Found(p) = plan_bfs(&pf, &opts) {
+            let n = p.stages.len();
+            if n > 0 {
+                prop_assert_eq!(brute_force_length(&pf, &opts, 0.25, n - 1), None, "grid found a shorter plan than {}", n);
+            }
+        } else {
+            // No plan under the rule: the grid must not find one either.
+            prop_assert_eq!(brute_force_length(&pf, &opts, 0.25, 6), None);
+        }
+    }
+
+    #[test]
+    fn triangles_orient_with_half_range(a in prop::array::uniform2(-50.0f64..50.0), b in prop::array::uniform2(-50.0f64..50.0), cc in prop::array::uniform2(-50.0f64..50.0)) {
+        let verts = [a, b, cc];
+        let Ok(part) = Part::new("tri", &verts, None) else { return Ok(()) };
+        let pf = PushFunction::from_part(&part).unwrap();
+        let opts = PlanOptions { min_range_deg: 0.0, ..PlanOptions::with_preset(Preset::Half) };
+        let bc = backchain_length(&pf, &opts);
+        prop_assert!(bc.is_some(), "triangle {:?} not orientable in (-90, 90)", verts);
+        match plan_bfs(&pf, &opts) {
+            BfsResult::Found(p) => prop_assert_eq!(Some(p.stages.len()), bc),
+            other => prop_assert!(false, "bfs: {:?}", other),
+        }
+    }
+
+    #[test]
+    fn full_range_orients_everything_and_planners_agree(verts in star_polygon(16), pick in 0usize..16, t in 0.0f64..0.9) {
+        let base = Part::new("r", &verts, None).unwrap();
+        let c = center_towards(&verts, [base.center.x, base.center.y], pick, t);
+        let part = Part::new("r", &verts, Some(c)).unwrap();
+        let pf = PushFunction::from_part(&part).unwrap();
+        let opts = PlanOptions { min_range_deg: 0.0, ..PlanOptions::default() };
+        let bc = plan_backchain(&pf, &opts);
+        prop_assert!(bc.is_ok(), "not orientable with the full range");
+        let bc = bc.unwrap();
+        match plan_bfs(&pf, &opts) {
+            BfsResult::Found(p) => prop_assert_eq!(p.stages.len(), bc.stages.len()),
+            BfsResult::Limit { .. } => {}
+            other => prop_assert!(false, "bfs: {:?}", other),
+        }
+        // The backchained plan executes, independently, to one orientation.
+        let pushes: Vec<f64> = bc.stages.iter().map(|s| s.push).collect();
+        let finals = execute_independently(&part, &pushes);
+        prop_assert!(collapsed(&finals, pf.period()), "{:?}", finals);
+    }
+
+    #[test]
+    fn planners_agree_on_restricted_ranges(verts in convex_polygon(9), pick in 0usize..9, t in 0.0f64..0.6, which in 0usize..4) {
+        let base = Part::new("r", &verts, None).unwrap();
+        let c = center_towards(&verts, [base.center.x, base.center.y], pick, t);
+        let part = Part::new("r", &verts, Some(c)).unwrap();
+        let pf = PushFunction::from_part(&part).unwrap();
+        let opts = PlanOptions { min_range_deg: 0.0, ..PlanOptions::with_preset(Preset::ALL[which]) };
+        let bc = backchain_length(&pf, &opts);
+        match plan_bfs(&pf, &opts) {
+            BfsResult::Found(p) => prop_assert_eq!(Some(p.stages.len()), bc),
+            BfsResult::Exhausted { .. } => prop_assert_eq!(bc, None),
+            BfsResult::Limit { .. } => {}
+        }
+    }
+}
+
+#[test]
+fn backchaining_plans_a_near_circle() {
+    let n = 1000;
+    let verts: Vec<[f64; 2]> = (0..n)
+        .map(|i| {
+            let a = i as f64 * TAU / n as f64;
+            let r = 50.0 + 1.5 * (7.0 * a).sin() + 0.7 * (3.0 * a).cos();
+            [r * a.cos(), r * a.sin()]
+        })
+        .collect();
+    let part = Part::new("near circle", &verts, None).unwrap();
+    let pf = PushFunction::from_part(&part).unwrap();
+    assert!(pf.stable.len() >= 8, "{}", pf.stable.len());
+    let opts = PlanOptions {
+        min_range_deg: 0.0,
+        ..PlanOptions::default()
+    };
+    let p = plan_backchain(&pf, &opts).unwrap();
+    let pushes: Vec<f64> = p.stages.iter().map(|s| s.push).collect();
+    assert!(collapsed(
+        &execute_independently(&part, &pushes),
+        pf.period()
+    ));
+}
