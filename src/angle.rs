@@ -21,6 +21,20 @@ pub fn deg(rad: f64) -> f64 {
 
 /// Wrap an angle into `[0, 2π)`.
 pub fn wrap_2pi(a: f64) -> f64 {
+    // Fast path for the common case of a few turns (no fmod).
+    if a >= 0.0 && a < TAU {
+        return a;
+    }
+    if a.abs() < 4.0 * TAU {
+        let mut r = a;
+        while r < 0.0 {
+            r += TAU;
+        }
+        while r >= TAU {
+            r -= TAU;
+        }
+        return if r >= TAU { 0.0 } else { r };
+    }
     wrap_period(a, TAU)
 }
 
@@ -33,6 +47,9 @@ pub fn wrap_period(a: f64, period: f64) -> f64 {
 
 /// Wrap an angle into `(-π, π]`.
 pub fn wrap_pi(a: f64) -> f64 {
+    if a > -PI && a <= PI {
+        return a;
+    }
     let r = wrap_2pi(a);
     if r > PI { r - TAU } else { r }
 }
@@ -104,6 +121,25 @@ mod tests {
         assert!((wrap_pi(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-12);
         assert!((wrap_pi(-PI) - PI).abs() < 1e-12);
         assert!((wrap_period(370.0, 360.0) - 10.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn fast_paths_agree_with_fmod() {
+        let mut x = -40.0;
+        while x < 40.0 {
+            let slow = wrap_period(x, TAU);
+            assert!(
+                (wrap_2pi(x) - slow).abs() < 1e-12 || (wrap_2pi(x) - slow).abs() > TAU - 1e-12,
+                "{x}"
+            );
+            let w = wrap_pi(x);
+            assert!(w > -PI && w <= PI);
+            assert!(((w - x) / TAU - ((w - x) / TAU).round()).abs() < 1e-12);
+            x += 0.0137;
+        }
+        assert!(wrap_2pi(f64::NAN).is_nan());
+        assert!(wrap_pi(f64::INFINITY).is_nan());
+        assert!(wrap_2pi(1e300).is_finite());
     }
 
     #[test]

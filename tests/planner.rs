@@ -11,7 +11,7 @@ use onejoc::angle::{circ_dist, deg, rad};
 use onejoc::mechanics::PushFunction;
 use onejoc::part::{Part, load_part};
 use onejoc::plan::backchain::{backchain_length, plan_backchain};
-use onejoc::plan::bfs::{BfsResult, plan_bfs};
+use onejoc::plan::bfs::{BfsResult, plan_bfs, plan_bfs_plain};
 use onejoc::plan::{Plan, PlanOptions, PlanOutcome, Preset, equivalence_ranges, plan};
 use proptest::prelude::*;
 
@@ -268,6 +268,20 @@ proptest! {
         } else {
             // No plan under the rule: the grid must not find one either.
             prop_assert_eq!(brute_force_length(&pf, &opts, 0.25, 6), None);
+        }
+    }
+
+    #[test]
+    fn pruned_search_matches_plain_bfs(verts in star_polygon(12), pick in 0usize..12, t in 0.0f64..0.8, which in 0usize..4, min in prop::sample::select(vec![0.0, 2.0, 5.0])) {
+        let base = Part::new("r", &verts, None).unwrap();
+        let c = center_towards(&verts, [base.center.x, base.center.y], pick, t);
+        let part = Part::new("r", &verts, Some(c)).unwrap();
+        let pf = PushFunction::from_part(&part).unwrap();
+        prop_assume!(pf.classes() <= 8);
+        let opts = PlanOptions { min_range_deg: min, max_states: 200_000, ..PlanOptions::with_preset(Preset::ALL[which]) };
+        let len = |r: BfsResult| match r { BfsResult::Found(p) => Some(Some(p.stages.len())), BfsResult::Exhausted { .. } => Some(None), BfsResult::Limit { .. } => None };
+        if let (Some(a), Some(b)) = (len(plan_bfs(&pf, &opts)), len(plan_bfs_plain(&pf, &opts))) {
+            prop_assert_eq!(a, b);
         }
     }
 

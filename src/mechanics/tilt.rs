@@ -95,11 +95,56 @@ pub fn fence_frame(pf: &PushFunction, edge: usize, stop: Stop) -> Vec<Point2<f64
 /// / (h - ys))` for `ys < h`, `atan((cx - a) / (ys - h))` for `ys > h`, and
 /// `π/2` when the stop touches an edge that spans `h`.
 pub fn tilt_limit(pf: &PushFunction, edge: usize, stop: Stop) -> f64 {
+    let m = pf.hull.len();
+    let n = pf.normals[edge];
+    let h = pf.radius(n);
+    // x' (along the fence towards the stop) in the part frame.
+    let dir = match stop {
+        Stop::Right => n + FRAC_PI_2,
+        Stop::Left => n - FRAC_PI_2,
+    };
+    let ux = Vector2::new(dir.cos(), dir.sin());
+    let un = Vector2::new(n.cos(), n.sin());
+    let x_of = |p: Point2<f64>| (p - pf.center).dot(&ux);
+    let y_of = |p: Point2<f64>| h - (p - pf.center).dot(&un);
+    let (p0, p1) = (pf.hull[edge], pf.hull[(edge + 1) % m]);
+    let (a, b) = (x_of(p0).min(x_of(p1)), x_of(p0).max(x_of(p1)));
+    let cx = 0.0;
+    // The stop touches the support vertex along x', or the whole edge when
+    // an edge is perpendicular to the fence; contact may act anywhere on it.
+    let v = pf.support_vertex(dir);
+    let mut ylo = y_of(pf.hull[v]);
+    let mut yhi = ylo;
+    for (e, other) in [(v, (v + 1) % m), ((v + m - 1) % m, (v + m - 1) % m)] {
+        if crate::angle::circ_eq(pf.normals[e], dir, 1e-9) {
+            let y = y_of(pf.hull[other]);
+            ylo = ylo.min(y);
+            yhi = yhi.max(y);
+        }
+    }
+    let scale = pf
+        .hull
+        .iter()
+        .map(|p| (p - pf.center).norm())
+        .fold(h, f64::max);
+    let tol = 1e-9 * scale;
+    let ys = h.clamp(ylo, yhi);
+    if (ys - h).abs() <= tol {
+        FRAC_PI_2
+    } else if ys < h {
+        ((b - cx) / (h - ys)).atan().clamp(0.0, FRAC_PI_2)
+    } else {
+        ((cx - a) / (ys - h)).atan().clamp(0.0, FRAC_PI_2)
+    }
+}
+
+/// [`tilt_limit`] computed slowly from the whole hull in the fence frame
+/// (the reference the fast one is tested against).
+pub fn tilt_limit_slow(pf: &PushFunction, edge: usize, stop: Stop) -> f64 {
     let pts = fence_frame(pf, edge, stop);
     let m = pts.len();
     let (p0, p1) = (pts[edge], pts[(edge + 1) % m]);
     let (a, b) = (p0.x.min(p1.x), p0.x.max(p1.x));
-    let cx = 0.0;
     let h = pf.radius(pf.normals[edge]);
     let xmax = pts.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max);
     let scale = pts
@@ -108,8 +153,6 @@ pub fn tilt_limit(pf: &PushFunction, edge: usize, stop: Stop) -> f64 {
         .fold(0.0, f64::max)
         .max(h);
     let tol = 1e-9 * scale;
-    // The stop touches every hull vertex at the extreme x' (one vertex, or
-    // an edge perpendicular to the fence); contact may act anywhere between.
     let (ylo, yhi) = pts
         .iter()
         .filter(|p| p.x >= xmax - tol)
@@ -120,9 +163,9 @@ pub fn tilt_limit(pf: &PushFunction, edge: usize, stop: Stop) -> f64 {
     if (ys - h).abs() <= tol {
         FRAC_PI_2
     } else if ys < h {
-        ((b - cx) / (h - ys)).atan().clamp(0.0, FRAC_PI_2)
+        (b / (h - ys)).atan().clamp(0.0, FRAC_PI_2)
     } else {
-        ((cx - a) / (ys - h)).atan().clamp(0.0, FRAC_PI_2)
+        (-a / (ys - h)).atan().clamp(0.0, FRAC_PI_2)
     }
 }
 
@@ -179,6 +222,36 @@ mod tests {
         let e = edge_at(&p, 270.0);
         assert!((tilt_limit(&p, e, Stop::Right) - (4.0f64).atan()).abs() < 1e-9);
         assert!((deg(tilt_limit(&p, e, Stop::Left)) - 90.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn fast_matches_slow() {
+        for seed in 0..60 {
+            let v = crate::part::samples::jittered_ngon(3 + seed as usize % 12, 40.0, 0.8, seed);
+            let Ok(part) = Part::new("p", &v, None) else {
+                continue;
+            };
+            let p = PushFunction::from_part(&part).unwrap();
+            for s in &p.stable {
+                for stop in [Stop::Left, Stop::Right] {
+                    let (f, sl) = (
+                        tilt_limit(&p, s.edge, stop),
+                        tilt_limit_slow(&p, s.edge, stop),
+                    );
+                    assert!((f - sl).abs() < 1e-9, "seed {seed}: {f} vs {sl}");
+                }
+            }
+        }
+        let p = pf(&[[0.0, 0.0], [60.0, 0.0], [60.0, 30.0], [0.0, 30.0]], None);
+        for s in &p.stable {
+            for stop in [Stop::Left, Stop::Right] {
+                assert_eq!(
+                    tilt_limit(&p, s.edge, stop),
+                    tilt_limit_slow(&p, s.edge, stop)
+                );
+                assert_eq!(tilt_limit(&p, s.edge, stop), FRAC_PI_2);
+            }
+        }
     }
 
     #[test]

@@ -6,6 +6,7 @@
 
 pub mod file;
 mod geometry;
+pub mod samples;
 
 pub use file::{PartFileError, load_part, parse_part};
 pub use geometry::{GeometryError, MAX_COORD};

@@ -64,6 +64,12 @@ impl Arcs {
         self.s[j % self.q] + (j / self.q) as f64 * self.t
     }
 
+    /// Width of the preimage interval `I_A` of arc `(a, la)`.
+    fn preimage_width(&self, a: usize, la: usize) -> f64 {
+        let last = a + la - 1;
+        (self.at(last) + self.br[last % self.q]) - (self.at(a) - self.bl[a % self.q])
+    }
+
     /// The widest open interval of pushes, within the allowed range, that
     /// sends arc `(b, lb)` into arc `(a, la)`.
     fn feasible(&self, b: usize, lb: usize, a: usize, la: usize) -> Option<(f64, f64)> {
@@ -95,12 +101,39 @@ impl Arcs {
 fn layers(ar: &Arcs) -> Result<Vec<Vec<usize>>, BackchainError> {
     let q = ar.q;
     let mut layers = vec![vec![1usize; q]];
+    // When the allowed range is at least a period wide every shift is
+    // available, so only lengths matter (Goldberg's original setting): an arc
+    // is solvable in one more stage iff its span is below the widest
+    // preimage `|I_A|` of the arcs solvable now.
+    let any_shift = ar.allowed.1 - ar.allowed.0 >= ar.t;
     loop {
         let prev = layers.last().cloned().unwrap_or_default();
         if prev.contains(&q) {
             return Ok(layers);
         }
         let mut next = prev.clone();
+        if any_shift {
+            let w = (0..q)
+                .map(|a| ar.preimage_width(a, prev[a]))
+                .fold(0.0, f64::max);
+            for (b, nb) in next.iter_mut().enumerate() {
+                let (mut lo, mut hi) = (*nb, q);
+                while lo < hi {
+                    let mid = (lo + hi).div_ceil(2);
+                    if ar.at(b + mid - 1) - ar.at(b) < w {
+                        lo = mid;
+                    } else {
+                        hi = mid - 1;
+                    }
+                }
+                *nb = lo;
+            }
+            if next == prev {
+                return Err(BackchainError::NotOrientable);
+            }
+            layers.push(next);
+            continue;
+        }
         for (b, nb) in next.iter_mut().enumerate() {
             for (a, &la) in prev.iter().enumerate() {
                 let (mut lo, mut hi) = (*nb, q);
@@ -143,9 +176,37 @@ pub fn plan_backchain(pf: &PushFunction, opts: &PlanOptions) -> Result<Plan, Bac
     for k in (1..=n).rev() {
         let target = &layers[k - 1];
         let mut best: Option<(f64, f64)> = None;
-        for &b in &cur {
-            let lb = cur.iter().map(|&c| (c + q - b) % q).max().unwrap_or(0) + 1;
-            for (a, &la) in target.iter().enumerate() {
+        // With every shift available only the widest target and the
+        // tightest arc around the current set matter.
+        let any_shift = ar.allowed.1 - ar.allowed.0 >= ar.t;
+        let widest = (0..q)
+            .max_by(|&x, &y| {
+                ar.preimage_width(x, target[x])
+                    .total_cmp(&ar.preimage_width(y, target[y]))
+            })
+            .unwrap_or(0);
+        let span_from = |b: usize| cur.iter().map(|&c| (c + q - b) % q).max().unwrap_or(0) + 1;
+        let starts: Vec<usize> = if any_shift {
+            cur.iter()
+                .copied()
+                .min_by(|&x, &y| {
+                    let sx = ar.at(x + span_from(x) - 1) - ar.at(x);
+                    let sy = ar.at(y + span_from(y) - 1) - ar.at(y);
+                    sx.total_cmp(&sy)
+                })
+                .into_iter()
+                .collect()
+        } else {
+            cur.clone()
+        };
+        for &b in &starts {
+            let lb = span_from(b);
+            let targets: Vec<(usize, usize)> = if any_shift {
+                vec![(widest, target[widest])]
+            } else {
+                target.iter().copied().enumerate().collect()
+            };
+            for (a, la) in targets {
                 if let Some((u, v)) = ar.feasible(b, lb, a, la)
                     && best.is_none_or(|(bu, bv)| v - u > bv - bu)
                 {
@@ -170,4 +231,49 @@ pub fn plan_backchain(pf: &PushFunction, opts: &PlanOptions) -> Result<Plan, Bac
         ..opts.clone()
     };
     assemble(pf, &pushes, &zero, Planner::Backchain).ok_or(BackchainError::Reconstruction)
+}
+
+/// Exact shortest plan lengths with minimum range 0 for any set of classes,
+/// from the backward layers: a lower bound on the length under any positive
+/// minimum range (whose valid pushes are a subset), used to guide the
+/// search under the paper's rule.
+pub struct LowerBound {
+    q: usize,
+    layers: Vec<Vec<usize>>,
+}
+
+impl LowerBound {
+    /// The layers for `pf` under the options' push range; `None` when even
+    /// minimum range 0 cannot orient the part (then no plan exists at all).
+    pub fn new(pf: &PushFunction, opts: &PlanOptions) -> Option<LowerBound> {
+        let ar = Arcs::new(pf, opts);
+        layers(&ar)
+            .ok()
+            .map(|layers| LowerBound { q: ar.q, layers })
+    }
+
+    /// Stages needed (with minimum range 0) to collapse `set` (sorted class
+    /// indices) to one orientation.
+    pub fn of(&self, set: &[usize]) -> usize {
+        let q = self.q;
+        let mut best = self.layers.len().saturating_sub(1);
+        for &b in set {
+            let lb = set.iter().map(|&c| (c + q - b) % q).max().unwrap_or(0) + 1;
+            // First layer whose longest arc from b covers lb (monotone in n).
+            let (mut lo, mut hi) = (0, best);
+            if self.layers[hi][b] < lb {
+                continue;
+            }
+            while lo < hi {
+                let mid = (lo + hi) / 2;
+                if self.layers[mid][b] >= lb {
+                    hi = mid;
+                } else {
+                    lo = mid + 1;
+                }
+            }
+            best = best.min(lo);
+        }
+        best
+    }
 }

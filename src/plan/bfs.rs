@@ -2,10 +2,16 @@
 //! "The planner's rule"): exact sets of possible stable orientations modulo
 //! the symmetry period, actions the midpoints of the valid equivalence
 //! ranges. The first plan found is a shortest one under the rule.
+//!
+//! [`plan_bfs`] adds two exact speed-ups to the plain search
+//! ([`plan_bfs_plain`], kept as the reference the tests compare against):
+//! dominance pruning, and an early answer from backchaining when not even
+//! minimum range 0 can orient the part.
 
-use std::collections::HashMap;
+use rustc_hash::FxHashMap;
 
-use super::{ClassSet, Plan, PlanOptions, Planner, actions, apply, assemble};
+use super::backchain::LowerBound;
+use super::{ClassSet, Plan, PlanOptions, Planner, Sweeper, assemble};
 use crate::mechanics::PushFunction;
 
 /// What the search found.
@@ -31,28 +37,175 @@ struct Node {
     push: f64,
 }
 
+/// Seen sets by size, for the dominance test. Universes of at most 64
+/// classes keep one word per set in a flat vector (a tight loop).
+struct BySize {
+    words: Vec<Vec<u64>>,
+    nodes: Vec<Vec<usize>>,
+    small: bool,
+}
+
+impl BySize {
+    fn new(q: usize) -> BySize {
+        BySize {
+            words: vec![Vec::new(); q + 1],
+            nodes: vec![Vec::new(); q + 1],
+            small: q <= 64,
+        }
+    }
+
+    fn add(&mut self, set: &ClassSet, node: usize) {
+        let k = set.len();
+        if self.small {
+            self.words[k].push(set.word0());
+        } else {
+            self.nodes[k].push(node);
+        }
+    }
+
+    /// Whether some seen set of 2 or more classes lies inside `t`.
+    fn dominated(&self, t: &ClassSet, nodes: &[Node]) -> bool {
+        let size = t.len();
+        if self.small {
+            let tw = !t.word0();
+            (2..size).any(|k| self.words[k].iter().any(|w| w & tw == 0))
+        } else {
+            (2..size).any(|k| self.nodes[k].iter().any(|&i| nodes[i].set.is_subset(t)))
+        }
+    }
+}
+
+fn pushes_to(nodes: &[Node], mut i: usize) -> Vec<f64> {
+    let mut pushes = Vec::new();
+    while i != 0 {
+        pushes.push(nodes[i].push);
+        i = nodes[i].parent;
+    }
+    pushes.reverse();
+    pushes
+}
+
+fn found(pf: &PushFunction, opts: &PlanOptions, nodes: &[Node], i: usize) -> BfsResult {
+    match assemble(pf, &pushes_to(nodes, i), opts, Planner::Bfs) {
+        Some(p) => BfsResult::Found(p),
+        None => BfsResult::Exhausted {
+            states: nodes.len(),
+        },
+    }
+}
+
 /// Shortest plan by breadth-first search, or why there is none.
+///
+/// Dominance pruning keeps it exact: breadth-first, every set already seen
+/// was reached in at most as many stages, and a set that holds a seen set
+/// can do no better than it, because every push sequence that collapses the
+/// larger set collapses the smaller one, and the smaller set's equivalence
+/// ranges are at least as wide (fewer cut points). Among one state's new
+/// successors the widest range (then the smaller |push|) is kept and tried
+/// first.
 pub fn plan_bfs(pf: &PushFunction, opts: &PlanOptions) -> BfsResult {
     let q = pf.classes();
-    let start = ClassSet::full(q);
     if q == 1 {
         return assemble(pf, &[], opts, Planner::Bfs)
             .map_or(BfsResult::Exhausted { states: 1 }, BfsResult::Found);
     }
+    // When not even minimum range 0 orients the part (backchaining, exact
+    // and polynomial), no plan exists under any positive minimum range.
+    if LowerBound::new(pf, opts).is_none() {
+        return BfsResult::Exhausted { states: 0 };
+    }
+    let start = ClassSet::full(q);
     let mut nodes: Vec<Node> = vec![Node {
         set: start.clone(),
         parent: usize::MAX,
         push: 0.0,
     }];
-    let mut seen: HashMap<ClassSet, usize> = HashMap::new();
+    let mut seen: FxHashMap<ClassSet, usize> = FxHashMap::default();
+    seen.insert(start, 0);
+    let mut by_size = BySize::new(q);
+    let sweeper = Sweeper::new(pf, opts);
+    let mut state: Vec<usize> = Vec::with_capacity(q);
+    // New successors of one state: (width, |push|, push, set).
+    let mut batch: Vec<(f64, f64, f64, ClassSet)> = Vec::new();
+    let mut head = 0;
+    while head < nodes.len() {
+        state.clear();
+        state.extend(nodes[head].set.iter());
+        batch.clear();
+        sweeper.visit(&state, |r, alpha, next| {
+            if seen.contains_key(next) || by_size.dominated(next, &nodes) {
+                return;
+            }
+            let w = r.1 - r.0;
+            match batch.iter_mut().find(|b| &b.3 == next) {
+                Some(b) => {
+                    if (w, -alpha.abs()) > (b.0, -b.1) {
+                        *b = (w, alpha.abs(), alpha, next.clone());
+                    }
+                }
+                None => batch.push((w, alpha.abs(), alpha, next.clone())),
+            }
+        });
+        // Smaller sets first (so dominance inside the batch is seen), then
+        // the widest range, then the smaller |push|.
+        batch.sort_by(|x, y| {
+            x.3.len()
+                .cmp(&y.3.len())
+                .then(y.0.total_cmp(&x.0))
+                .then(x.1.total_cmp(&y.1))
+        });
+        for (_, _, alpha, next) in batch.drain(..) {
+            if by_size.dominated(&next, &nodes) {
+                continue;
+            }
+            let single = next.len() == 1;
+            let id = nodes.len();
+            by_size.add(&next, id);
+            seen.insert(next.clone(), id);
+            nodes.push(Node {
+                set: next,
+                parent: head,
+                push: alpha,
+            });
+            if single {
+                return found(pf, opts, &nodes, id);
+            }
+            if nodes.len() >= opts.max_states {
+                return BfsResult::Limit {
+                    states: nodes.len(),
+                };
+            }
+        }
+        head += 1;
+    }
+    BfsResult::Exhausted {
+        states: nodes.len(),
+    }
+}
+
+/// Plain breadth-first search over the same states and actions (no
+/// dominance, no early answer): the slow reference for tests.
+pub fn plan_bfs_plain(pf: &PushFunction, opts: &PlanOptions) -> BfsResult {
+    let q = pf.classes();
+    if q == 1 {
+        return assemble(pf, &[], opts, Planner::Bfs)
+            .map_or(BfsResult::Exhausted { states: 1 }, BfsResult::Found);
+    }
+    let start = ClassSet::full(q);
+    let mut nodes: Vec<Node> = vec![Node {
+        set: start.clone(),
+        parent: usize::MAX,
+        push: 0.0,
+    }];
+    let mut seen: FxHashMap<ClassSet, usize> = FxHashMap::default();
     seen.insert(start, 0);
     let mut head = 0;
     let mut state: Vec<usize> = Vec::with_capacity(q);
     while head < nodes.len() {
         state.clear();
         state.extend(nodes[head].set.iter());
-        for (_, alpha) in actions(pf, &state, opts) {
-            let Some(next) = apply(pf, &state, alpha) else {
+        for (_, alpha) in super::actions(pf, &state, opts) {
+            let Some(next) = super::apply(pf, &state, alpha) else {
                 continue;
             };
             if seen.contains_key(&next) {
@@ -66,19 +219,7 @@ pub fn plan_bfs(pf: &PushFunction, opts: &PlanOptions) -> BfsResult {
                 push: alpha,
             });
             if single {
-                let mut pushes = Vec::new();
-                let mut i = nodes.len() - 1;
-                while i != 0 {
-                    pushes.push(nodes[i].push);
-                    i = nodes[i].parent;
-                }
-                pushes.reverse();
-                return match assemble(pf, &pushes, opts, Planner::Bfs) {
-                    Some(p) => BfsResult::Found(p),
-                    None => BfsResult::Exhausted {
-                        states: nodes.len(),
-                    },
-                };
+                return found(pf, opts, &nodes, nodes.len() - 1);
             }
             if nodes.len() >= opts.max_states {
                 return BfsResult::Limit {

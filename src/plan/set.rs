@@ -30,11 +30,31 @@ impl ClassSet {
         }
     }
 
+    /// Remove class `i`.
+    pub fn remove(&mut self, i: usize) {
+        if let Some(w) = self.words.get_mut(i / 64) {
+            *w &= !(1 << (i % 64));
+        }
+    }
+
     /// Whether class `i` is in the set.
     pub fn contains(&self, i: usize) -> bool {
         self.words
             .get(i / 64)
             .is_some_and(|w| w & (1 << (i % 64)) != 0)
+    }
+
+    /// Whether every class of `self` is in `other` (same universe).
+    pub fn is_subset(&self, other: &ClassSet) -> bool {
+        self.words
+            .iter()
+            .zip(other.words.iter())
+            .all(|(a, b)| a & !b == 0)
+    }
+
+    /// The first 64 classes as a word.
+    pub fn word0(&self) -> u64 {
+        self.words.first().copied().unwrap_or(0)
     }
 
     /// Number of classes in the set.

@@ -1,0 +1,110 @@
+//! Benchmarks of the core: analysis, planners. `cargo bench --bench core`.
+
+use std::hint::black_box;
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use onejoc::mechanics::PushFunction;
+use onejoc::part::Part;
+use onejoc::part::samples::{jittered_ngon, wobbly_circle};
+use onejoc::plan::backchain::plan_backchain;
+use onejoc::plan::bfs::plan_bfs;
+use onejoc::plan::{PlanOptions, plan};
+
+fn analyze(c: &mut Criterion) {
+    let verts = wobbly_circle(10_000, 40, 7);
+    let part = Part::new("10k", &verts, None).unwrap();
+    c.bench_function("analyze/push_function_10k", |b| {
+        b.iter(|| PushFunction::from_part(black_box(&part)).unwrap())
+    });
+    c.bench_function("analyze/validate_and_push_function_10k", |b| {
+        b.iter(|| {
+            let p = Part::new("10k", black_box(&verts), None).unwrap();
+            PushFunction::from_part(&p).unwrap()
+        })
+    });
+}
+
+/// A part with exactly `n` stable edges and no symmetry.
+fn part_with_stable(n: usize) -> PushFunction {
+    for seed in 0..1000 {
+        let v = jittered_ngon(n, 40.0, 0.5, seed);
+        let Ok(part) = Part::new("p", &v, None) else {
+            continue;
+        };
+        let pf = PushFunction::from_part(&part).unwrap();
+        if pf.stable.len() == n && pf.period_k == 1 {
+            return pf;
+        }
+    }
+    panic!("no {n}-stable part");
+}
+
+fn bfs(c: &mut Criterion) {
+    let mut g = c.benchmark_group("bfs_shipped");
+    for name in ["right_triangle", "goldberg_quad", "octagon", "l_bracket"] {
+        let part =
+            onejoc::part::load_part(std::path::Path::new(&format!("parts/{name}.toml"))).unwrap();
+        let pf = PushFunction::from_part(&part).unwrap();
+        let opts = PlanOptions::default();
+        g.bench_with_input(BenchmarkId::from_parameter(name), &pf, |b, pf| {
+            b.iter(|| plan_bfs(black_box(pf), &opts))
+        });
+    }
+    g.finish();
+    let part = onejoc::default_part();
+    let pf = PushFunction::from_part(&part).unwrap();
+    c.bench_function("replan/default_part_analyze_and_plan", |b| {
+        b.iter(|| {
+            let pf = PushFunction::from_part(black_box(&part)).unwrap();
+            plan(&pf, &PlanOptions::default())
+        })
+    });
+    let _ = pf;
+}
+
+fn backchain(c: &mut Criterion) {
+    let opts = PlanOptions {
+        min_range_deg: 0.0,
+        ..PlanOptions::default()
+    };
+    let verts = wobbly_circle(1000, 30, 3);
+    let pf = PushFunction::from_part(&Part::new("near circle", &verts, None).unwrap()).unwrap();
+    eprintln!("near circle: {} stable edges", pf.stable.len());
+    c.bench_function("backchain/near_circle_1000", |b| {
+        b.iter(|| plan_backchain(black_box(&pf), &opts).unwrap())
+    });
+    let mut g = c.benchmark_group("backchain_scaling");
+    g.sample_size(20);
+    for n in [8, 16, 32, 64, 128, 256] {
+        let pf = part_with_stable(n);
+        g.bench_with_input(BenchmarkId::from_parameter(n), &pf, |b, pf| {
+            b.iter(|| plan_backchain(black_box(pf), &opts).unwrap())
+        });
+    }
+    g.finish();
+}
+
+fn process(c: &mut Criterion) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("10k.toml");
+    let verts = wobbly_circle(10_000, 40, 7);
+    let body: Vec<String> = verts
+        .iter()
+        .map(|[x, y]| format!("[{x:.9}, {y:.9}]"))
+        .collect();
+    std::fs::write(&path, format!("vertices = [{}]\n", body.join(", "))).unwrap();
+    let exe = env!("CARGO_BIN_EXE_onejoc");
+    c.bench_function("process/analyze_json_10k", |b| {
+        b.iter(|| {
+            let out = std::process::Command::new(exe)
+                .args(["analyze", "--json"])
+                .arg(&path)
+                .output()
+                .unwrap();
+            assert!(out.status.success());
+        })
+    });
+}
+
+criterion_group!(benches, analyze, bfs, backchain, process);
+criterion_main!(benches);
