@@ -22,7 +22,7 @@ pub fn deg(rad: f64) -> f64 {
 /// Wrap an angle into `[0, 2π)`.
 pub fn wrap_2pi(a: f64) -> f64 {
     // Fast path for the common case of a few turns (no fmod).
-    if a >= 0.0 && a < TAU {
+    if (0.0..TAU).contains(&a) {
         return a;
     }
     if a.abs() < 4.0 * TAU {
