@@ -12,10 +12,21 @@ use onejoc::plan::{PlanOptions, Preset, options::DEFAULT_MAX_STATES};
 /// With no subcommand, opens the dashboard on PART (or on the bundled right
 /// triangle).
 #[derive(Debug, Parser)]
-#[command(name = "onejoc", version, about, long_about = None)]
+#[command(name = "onejoc", version, about, long_about = None, args_conflicts_with_subcommands = true)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Option<Command>,
+    /// Part file to open in the dashboard (default: the bundled right triangle).
+    pub part: Option<PathBuf>,
+    /// Step through this saved plan (debugger mode) instead of planning.
+    #[arg(long, value_name = "PLAN")]
+    pub plan: Option<PathBuf>,
+    /// Poll the files for changes instead of waiting for events (network
+    /// mounts, some containers).
+    #[arg(long)]
+    pub poll: bool,
+    #[command(flatten)]
+    pub opts: PlanArgs,
 }
 
 /// Subcommands.
@@ -42,6 +53,25 @@ pub enum Command {
         /// Save the plan as a plan file (TOML), e.g. plans/NAME.toml.
         #[arg(long, value_name = "FILE")]
         out: Option<PathBuf>,
+    },
+    /// Print the frame the dashboard would show at a step, as plain text.
+    Render {
+        /// Part file (TOML); optional with --plan (the plan names its part).
+        part: Option<PathBuf>,
+        /// Step number as the timeline shows it (1 = initial catch).
+        #[arg(long, default_value_t = 1)]
+        step: usize,
+        /// Frame size COLSxROWS.
+        #[arg(long, default_value = "120x40", value_parser = parse_size)]
+        size: (u16, u16),
+        /// Progress through the step's motion, 0 (start) to 1 (at rest).
+        #[arg(long, default_value_t = 1.0)]
+        phase: f64,
+        /// Step through this saved plan instead of planning.
+        #[arg(long, value_name = "PLAN")]
+        plan: Option<PathBuf>,
+        #[command(flatten)]
+        opts: PlanArgs,
     },
     /// Re-execute a saved plan against the current part file.
     ///
@@ -134,4 +164,23 @@ fn parse_range(s: &str) -> Result<[f64; 2], String> {
         }
         _ => Err("write the range as LO,HI in degrees, e.g. -90,90".into()),
     }
+}
+
+/// Parse `COLSxROWS`.
+fn parse_size(s: &str) -> Result<(u16, u16), String> {
+    let (a, b) = s
+        .split_once(['x', 'X'])
+        .ok_or_else(|| "write the size as COLSxROWS, e.g. 120x40".to_string())?;
+    let w: u16 = a
+        .trim()
+        .parse()
+        .map_err(|_| format!("{a:?} is not a column count"))?;
+    let h: u16 = b
+        .trim()
+        .parse()
+        .map_err(|_| format!("{b:?} is not a row count"))?;
+    if w == 0 || h == 0 || w > 1000 || h > 1000 {
+        return Err("columns and rows must be from 1 to 1000".into());
+    }
+    Ok((w, h))
 }

@@ -9,6 +9,8 @@ pub mod mechanics;
 pub mod part;
 pub mod plan;
 pub mod report;
+pub mod tui;
+pub mod watch;
 
 /// The bundled default part (`parts/right_triangle.toml`, compiled in), so a
 /// fresh clone opens on something.

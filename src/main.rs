@@ -3,7 +3,7 @@
 //! longer orients the part).
 
 use std::io::IsTerminal;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::Parser;
@@ -15,6 +15,7 @@ use onejoc::plan::check::{CheckStatus, check_plan};
 use onejoc::plan::file::{PlanFile, relative_path, sha256_hex};
 use onejoc::plan::{PlanOptions, PlanOutcome, backchain};
 use onejoc::report;
+use onejoc::tui::app::App;
 
 mod cli;
 
@@ -227,8 +228,96 @@ fn check_cmd(
     })
 }
 
-fn run(cli: Cli) -> Result<ExitCode, Failure> {
-    match cli.command {
+/// The dashboard's app for a part (or the bundled one) and an optional plan
+/// file.
+fn dashboard_app(
+    part_arg: Option<&Path>,
+    plan_arg: Option<&Path>,
+    args: &PlanArgs,
+) -> Result<App, Failure> {
+    let saved = match plan_arg {
+        Some(p) => Some((p.to_path_buf(), load_plan(p)?)),
+        None => None,
+    };
+    let part_path: Option<PathBuf> = match (part_arg, &saved) {
+        (Some(p), _) => Some(p.to_path_buf()),
+        (None, Some((pp, f))) => Some(pp.parent().unwrap_or(Path::new(".")).join(&f.part)),
+        (None, None) => None,
+    };
+    let (part, text) = match &part_path {
+        Some(p) => {
+            let part = load_part(p)?;
+            (part, std::fs::read_to_string(p).ok())
+        }
+        None => (onejoc::default_part(), None),
+    };
+    let opts = match &saved {
+        Some((_, f)) => f.options.clone(),
+        None => args.options(),
+    };
+    opts.validate()
+        .map_err(|e| Failure::Message(e.to_string()))?;
+    let mut app = App::new(part, part_path, opts, saved).map_err(Failure::Message)?;
+    app.part_text = text;
+    app.color = std::env::var_os("NO_COLOR").is_none();
+    Ok(app)
+}
+
+fn render_cmd(
+    part: Option<&Path>,
+    plan: Option<&Path>,
+    step: usize,
+    size: (u16, u16),
+    phase: f64,
+    args: &PlanArgs,
+) -> Result<(), Failure> {
+    if part.is_none() && plan.is_none() {
+        return Err(Failure::Message(
+            "render needs a PART (or --plan PLAN)".into(),
+        ));
+    }
+    if step == 0 {
+        return Err(Failure::Message(
+            "steps are numbered from 1 (the initial catch)".into(),
+        ));
+    }
+    if !(0.0..=1.0).contains(&phase) {
+        return Err(Failure::Message("--phase must be from 0 to 1".into()));
+    }
+    let mut app = dashboard_app(part, plan, args)?;
+    app.color = false;
+    let n = app.steps.len();
+    if step > n {
+        return Err(Failure::Message(format!(
+            "the plan has {n} steps; --step must be from 1 to {n}"
+        )));
+    }
+    app.step = step - 1;
+    app.phase = phase;
+    out(&onejoc::tui::render_text(&app, size.0, size.1))
+}
+
+fn dashboard(cli: &Cli) -> Result<ExitCode, Failure> {
+    if !std::io::stdout().is_terminal() {
+        return Err(Failure::Message(
+            "the dashboard needs a terminal (stdout is not one); for a frame as text use `onejoc render PART`".into(),
+        ));
+    }
+    let app = dashboard_app(cli.part.as_deref(), cli.plan.as_deref(), &cli.opts)?;
+    let watch_part = app.part_path.clone();
+    let watch_plan = app.saved.as_ref().map(|s| s.0.clone());
+    let poll = cli.poll;
+    let mut watchers = Vec::new();
+    onejoc::tui::run::run(app, |tx| {
+        watchers = onejoc::watch::watch_files(watch_part, watch_plan, poll, tx);
+    })
+    .map_err(|e| Failure::Message(format!("terminal error: {e}")))?;
+    drop(watchers);
+    Ok(ExitCode::SUCCESS)
+}
+
+fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
+    match cli.command.take() {
         Some(Command::Analyze { part, json }) => analyze(&part, json).map(|_| ExitCode::SUCCESS),
         Some(Command::Plan {
             part,
@@ -237,13 +326,16 @@ fn run(cli: Cli) -> Result<ExitCode, Failure> {
             out,
         }) => plan_cmd(&part, &opts, json, out.as_deref()).map(|_| ExitCode::SUCCESS),
         Some(Command::Check { plan, part, json }) => check_cmd(&plan, part.as_deref(), json),
-        None => {
-            let part = onejoc::default_part();
-            let pf = PushFunction::from_part(&part).map_err(|e| Failure::Message(e.to_string()))?;
-            out(&report::analysis_text(&report::analysis(&part, &pf)))?;
-            out("\n(the interactive dashboard is coming; run `onejoc --help` for the commands)\n")?;
-            Ok(ExitCode::SUCCESS)
-        }
+        Some(Command::Render {
+            part,
+            step,
+            size,
+            phase,
+            plan,
+            opts,
+        }) => render_cmd(part.as_deref(), plan.as_deref(), step, size, phase, &opts)
+            .map(|_| ExitCode::SUCCESS),
+        None => dashboard(&cli),
     }
 }
 

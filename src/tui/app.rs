@@ -1,0 +1,637 @@
+//! The dashboard's state and its one `update` (The Elm Architecture): every
+//! input, tick and file event arrives as a [`Msg`]; nothing else changes
+//! the state. Pure: no terminal, no files, no clock.
+
+use std::path::PathBuf;
+
+use ratatui::crossterm::event::{KeyEvent, KeyEventKind, MouseButton, MouseEvent, MouseEventKind};
+
+use super::keys::{Action, action_for};
+use super::layout::Areas;
+use crate::angle::{deg, rad};
+use crate::mechanics::PushFunction;
+use crate::mechanics::tilt::TiltDir;
+use crate::part::{Part, parse_part};
+use crate::plan::file::PlanFile;
+use crate::plan::{
+    self, PlanOptions, PlanOutcome, Preset, Stage, Warning, build_stage, final_tilt, members,
+};
+
+/// Everything that can happen.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Msg {
+    /// A key press.
+    Key(KeyEvent),
+    /// A mouse event.
+    Mouse(MouseEvent),
+    /// The terminal was resized.
+    Resize(u16, u16),
+    /// An animation tick of `dt` seconds.
+    Tick(f64),
+    /// The part file now reads `text` (at wall-clock time `at`, for the status bar).
+    PartText {
+        /// File content.
+        text: String,
+        /// When it was read, e.g. `12:04:31`.
+        at: String,
+    },
+    /// The part file could not be read (deleted, renamed away, unreadable).
+    PartMissing {
+        /// Why.
+        why: String,
+    },
+    /// The plan file now reads `text`.
+    PlanText {
+        /// File content.
+        text: String,
+        /// When it was read.
+        at: String,
+    },
+    /// A save finished (or failed): the message for the status bar.
+    Saved(Result<String, String>),
+}
+
+/// Requests from `update` that the runner carries out (effects stay out of
+/// the pure core).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Effect {
+    /// Write `text` to `path`.
+    Save {
+        /// Where.
+        path: PathBuf,
+        /// The plan file's text.
+        text: String,
+    },
+}
+
+/// The kinds of step of a plan (DOMAIN.md, "A plan").
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StepKind {
+    /// The initial catch from an unknown pose.
+    InitialCatch,
+    /// A stage's tilt.
+    Tilt,
+    /// A stage's stable push.
+    Push,
+    /// A stage's release, drift and catch.
+    Catch,
+    /// The final tilt.
+    FinalTilt,
+}
+
+/// One step of the timeline.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Step {
+    /// What happens.
+    pub kind: StepKind,
+    /// The stage it belongs to (`None` for the initial catch and final tilt).
+    pub stage: Option<usize>,
+}
+
+/// The plan as the dashboard shows it: planned, or replayed from a file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanView {
+    /// The stages (possibly fewer than saved, when a replay broke).
+    pub stages: Vec<Stage>,
+    /// Possible orientations at the start (one per class).
+    pub initial: Vec<usize>,
+    /// Possible orientations at the end.
+    pub final_set: Vec<usize>,
+    /// The final tilt and its angle.
+    pub final_tilt: (TiltDir, f64),
+    /// Why there is no plan, when there is none.
+    pub failure: Option<String>,
+    /// A replayed plan's first broken stage (0-based) and what breaks.
+    pub flagged: Option<(usize, String)>,
+    /// Notes to show.
+    pub notes: Vec<String>,
+    /// Warnings on the final tilt.
+    pub final_warnings: Vec<Warning>,
+}
+
+impl PlanView {
+    /// The steps: initial catch, per stage tilt, push, catch, final tilt.
+    pub fn steps(&self) -> Vec<Step> {
+        let mut v = vec![Step {
+            kind: StepKind::InitialCatch,
+            stage: None,
+        }];
+        for k in 0..self.stages.len() {
+            for kind in [StepKind::Tilt, StepKind::Push, StepKind::Catch] {
+                v.push(Step {
+                    kind,
+                    stage: Some(k),
+                });
+            }
+        }
+        if self.failure.is_none() && self.flagged.is_none() {
+            v.push(Step {
+                kind: StepKind::FinalTilt,
+                stage: None,
+            });
+        }
+        v
+    }
+}
+
+/// Plan `pf` under `opts`, or replay `saved`'s pushes on it.
+pub fn plan_view(pf: &PushFunction, opts: &PlanOptions, saved: Option<&PlanFile>) -> PlanView {
+    let initial: Vec<usize> = (0..pf.classes()).collect();
+    let cap = rad(opts.tilt_cap_deg);
+    let mut v = PlanView {
+        stages: vec![],
+        initial: initial.clone(),
+        final_set: initial.clone(),
+        final_tilt: (TiltDir::Cw, cap),
+        failure: None,
+        flagged: None,
+        notes: vec![],
+        final_warnings: vec![],
+    };
+    match saved {
+        None => match plan::plan(pf, opts) {
+            PlanOutcome::Plan(p) => {
+                v.final_set = vec![p.final_stable];
+                v.final_tilt = (p.final_tilt, p.final_tilt_angle);
+                v.stages = p.stages;
+                v.notes = p.notes;
+                v.final_warnings = p.final_warnings;
+            }
+            PlanOutcome::NotOrientable { reason } | PlanOutcome::SearchLimit { reason, .. } => {
+                v.failure = Some(reason);
+            }
+        },
+        Some(file) => {
+            let sopts = PlanOptions {
+                push_range_deg: [-180.0, 180.0],
+                ..file.options.clone()
+            };
+            let mut state = initial;
+            for (k, st) in file.stages.iter().enumerate() {
+                match build_stage(pf, &state, rad(st.push_deg), &sopts) {
+                    Some(s) => {
+                        state = s.after.clone();
+                        v.stages.push(s);
+                    }
+                    None => {
+                        v.flagged = Some((
+                            k,
+                            format!(
+                                "the push of {}° puts an orientation on a divergent one",
+                                st.push_deg
+                            ),
+                        ));
+                        break;
+                    }
+                }
+            }
+            v.final_set = state.clone();
+            if v.flagged.is_none() && state.len() != 1 {
+                let k = v.stages.len().saturating_sub(1);
+                v.flagged = Some((
+                    k,
+                    format!("the saved plan leaves {} orientations", state.len()),
+                ));
+            }
+            if let Some(&f) = state.first() {
+                v.final_tilt = final_tilt(pf, f, cap);
+                let _ = members(pf, &state);
+            }
+        }
+    }
+    v
+}
+
+/// The dashboard.
+#[derive(Debug, Clone)]
+pub struct App {
+    /// The part on screen (the last good one).
+    pub part: Part,
+    /// Its push function.
+    pub pf: PushFunction,
+    /// The part file, `None` for the bundled default.
+    pub part_path: Option<PathBuf>,
+    /// Text of the part file last analysed (identical saves do not replan).
+    pub part_text: Option<String>,
+    /// Planner options.
+    pub opts: PlanOptions,
+    /// A saved plan being debugged, with its path.
+    pub saved: Option<(PathBuf, PlanFile)>,
+    /// The plan on screen.
+    pub plan: PlanView,
+    /// Its steps.
+    pub steps: Vec<Step>,
+    /// Current step.
+    pub step: usize,
+    /// Progress through the current step's motion, `0..=1` (1: at rest).
+    pub phase: f64,
+    /// Playing the animation.
+    pub playing: bool,
+    /// The help overlay is open.
+    pub help: bool,
+    /// Quit requested.
+    pub quit: bool,
+    /// Terminal size.
+    pub size: (u16, u16),
+    /// Error banner (`error: ...`).
+    pub error: Option<String>,
+    /// Informational status message.
+    pub status: Option<String>,
+    /// Last good reload time.
+    pub last_reload: Option<String>,
+    /// Successful reloads (re-analysed and replanned).
+    pub reloads: usize,
+    /// Use color.
+    pub color: bool,
+    /// `r(theta)` sampled for the chart: `(degrees, r)`.
+    pub radius_samples: Vec<(f64, f64)>,
+}
+
+/// Seconds one step's motion takes when playing.
+pub const STEP_SECONDS: f64 = 1.4;
+
+impl App {
+    /// A dashboard on `part`, planning with `opts` (or replaying `saved`).
+    pub fn new(
+        part: Part,
+        part_path: Option<PathBuf>,
+        opts: PlanOptions,
+        saved: Option<(PathBuf, PlanFile)>,
+    ) -> Result<App, String> {
+        let pf = PushFunction::from_part(&part).map_err(|e| e.to_string())?;
+        let plan = plan_view(&pf, &opts, saved.as_ref().map(|s| &s.1));
+        let steps = plan.steps();
+        let mut app = App {
+            radius_samples: Vec::new(),
+            part,
+            pf,
+            part_path,
+            part_text: None,
+            opts,
+            saved,
+            plan,
+            steps,
+            step: 0,
+            phase: 1.0,
+            playing: false,
+            help: false,
+            quit: false,
+            size: (120, 40),
+            error: None,
+            status: None,
+            last_reload: None,
+            reloads: 0,
+            color: true,
+        };
+        app.radius_samples = app.sample_radius();
+        Ok(app)
+    }
+
+    fn sample_radius(&self) -> Vec<(f64, f64)> {
+        (0..=720)
+            .map(|i| {
+                let d = i as f64 * 0.5;
+                (d, self.pf.radius(rad(d)))
+            })
+            .collect()
+    }
+
+    /// The layout for the current size.
+    pub fn areas(&self) -> Option<Areas> {
+        Areas::new(self.size.0, self.size.1, self.error.is_some())
+    }
+
+    fn replan(&mut self) {
+        self.plan = plan_view(&self.pf, &self.opts, self.saved.as_ref().map(|s| &s.1));
+        self.steps = self.plan.steps();
+        self.step = self.step.min(self.steps.len().saturating_sub(1));
+        self.phase = 1.0;
+    }
+
+    fn go(&mut self, step: usize) {
+        self.step = step.min(self.steps.len().saturating_sub(1));
+        self.phase = 1.0;
+    }
+
+    /// The one place state changes. Returns effects for the runner.
+    pub fn update(&mut self, msg: Msg) -> Vec<Effect> {
+        match msg {
+            Msg::Key(k) if k.kind != KeyEventKind::Release => return self.on_key(k),
+            Msg::Key(_) => {}
+            Msg::Mouse(m) => self.on_mouse(m),
+            Msg::Resize(w, h) => self.size = (w, h),
+            Msg::Tick(dt) => self.on_tick(dt),
+            Msg::PartText { text, at } => self.on_part_text(text, at),
+            Msg::PartMissing { why } => {
+                let name = self
+                    .part_path
+                    .as_ref()
+                    .map_or("the part".into(), |p| p.display().to_string());
+                self.error = Some(format!(
+                    "error: waiting for {name} ({why}); showing the last good part"
+                ));
+            }
+            Msg::PlanText { text, at } => self.on_plan_text(text, at),
+            Msg::Saved(r) => match r {
+                Ok(s) => self.status = Some(s),
+                Err(e) => self.error = Some(format!("error: {e}")),
+            },
+        }
+        Vec::new()
+    }
+
+    fn on_key(&mut self, k: KeyEvent) -> Vec<Effect> {
+        let Some(action) = action_for(&k) else {
+            return vec![];
+        };
+        if self.help {
+            // Any bound key closes the help; quit keys only close it.
+            self.help = false;
+            if action != Action::Help && action != Action::Quit {
+                return self.on_key(k);
+            }
+            return vec![];
+        }
+        match action {
+            Action::Next => {
+                self.playing = false;
+                self.go(self.step + 1)
+            }
+            Action::Prev => {
+                self.playing = false;
+                self.go(self.step.saturating_sub(1))
+            }
+            Action::First => {
+                self.playing = false;
+                self.go(0)
+            }
+            Action::Last => {
+                self.playing = false;
+                self.go(usize::MAX)
+            }
+            Action::PlayPause => {
+                self.playing = !self.playing;
+                if self.playing {
+                    if self.step + 1 >= self.steps.len() && self.phase >= 1.0 {
+                        self.step = 0;
+                    }
+                    self.phase = 0.0;
+                }
+            }
+            Action::NextPreset | Action::PrevPreset => {
+                let cur = self
+                    .opts
+                    .preset()
+                    .and_then(|p| Preset::ALL.iter().position(|q| *q == p));
+                let n = Preset::ALL.len();
+                let i = match (cur, action) {
+                    (Some(i), Action::NextPreset) => (i + 1) % n,
+                    (Some(i), _) => (i + n - 1) % n,
+                    (None, _) => 0,
+                };
+                let (lo, hi) = Preset::ALL[i].range_deg();
+                self.opts.push_range_deg = [lo, hi];
+                self.saved_to_live();
+                self.replan();
+            }
+            Action::WiderMin | Action::NarrowerMin => {
+                let d = if action == Action::WiderMin {
+                    1.0
+                } else {
+                    -1.0
+                };
+                self.opts.min_range_deg = (self.opts.min_range_deg.round() + d).clamp(0.0, 90.0);
+                self.saved_to_live();
+                self.replan();
+            }
+            Action::Save => return self.save(),
+            Action::Help => self.help = true,
+            Action::Quit => self.quit = true,
+        }
+        vec![]
+    }
+
+    /// Changing the options leaves debugger mode: the dashboard plans anew.
+    fn saved_to_live(&mut self) {
+        if self.saved.take().is_some() {
+            self.status =
+                Some("options changed: planning anew (the saved plan is no longer shown)".into());
+        }
+    }
+
+    fn on_mouse(&mut self, m: MouseEvent) {
+        match m.kind {
+            MouseEventKind::ScrollDown => self.go(self.step + 1),
+            MouseEventKind::ScrollUp => self.go(self.step.saturating_sub(1)),
+            MouseEventKind::Down(MouseButton::Left) => {
+                if let Some(a) = self.areas() {
+                    let t = a.timeline_inner;
+                    if m.column >= t.x
+                        && m.column < t.x + t.width
+                        && m.row >= t.y
+                        && m.row < t.y + t.height
+                    {
+                        let first = super::widgets::timeline::first_visible(
+                            self.step,
+                            self.steps.len(),
+                            t.height as usize,
+                        );
+                        let idx = first + (m.row - t.y) as usize;
+                        if idx < self.steps.len() {
+                            self.playing = false;
+                            self.go(idx);
+                        }
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn on_tick(&mut self, dt: f64) {
+        if !self.playing {
+            return;
+        }
+        self.phase += dt / STEP_SECONDS;
+        if self.phase >= 1.0 {
+            if self.step + 1 < self.steps.len() {
+                self.step += 1;
+                self.phase = 0.0;
+            } else {
+                self.phase = 1.0;
+                self.playing = false;
+            }
+        }
+    }
+
+    fn on_part_text(&mut self, text: String, at: String) {
+        if self.part_text.as_deref() == Some(text.as_str()) && self.error.is_none() {
+            return; // identical content: no replan
+        }
+        let path = self
+            .part_path
+            .as_ref()
+            .map_or("part".to_string(), |p| p.display().to_string());
+        let stem = self
+            .part_path
+            .as_ref()
+            .and_then(|p| p.file_stem())
+            .map_or("part".to_string(), |s| s.to_string_lossy().into_owned());
+        match parse_part(&path, &text, &stem)
+            .map_err(|e| e.one_line())
+            .and_then(|part| {
+                PushFunction::from_part(&part)
+                    .map(|pf| (part, pf))
+                    .map_err(|e| format!("{path}: {e}"))
+            }) {
+            Ok((part, pf)) => {
+                self.part = part;
+                self.pf = pf;
+                self.part_text = Some(text);
+                self.error = None;
+                self.last_reload = Some(at);
+                self.reloads += 1;
+                self.radius_samples = self.sample_radius();
+                self.replan();
+            }
+            Err(e) => {
+                self.part_text = Some(text);
+                self.error = Some(format!("error: {e}"));
+            }
+        }
+    }
+
+    fn on_plan_text(&mut self, text: String, at: String) {
+        let Some((path, _)) = &self.saved else { return };
+        match PlanFile::from_toml(&text) {
+            Ok(f) => {
+                let path = path.clone();
+                self.opts = f.options.clone();
+                self.saved = Some((path, f));
+                self.error = None;
+                self.last_reload = Some(at);
+                self.replan();
+            }
+            Err(e) => {
+                self.error = Some(format!("error: {}: {}", path.display(), e.message().trim()))
+            }
+        }
+    }
+
+    fn save(&mut self) -> Vec<Effect> {
+        let Some(part_path) = self.part_path.clone() else {
+            self.status = Some(
+                "the bundled part has no file: open a part file (onejoc PART) to save plans".into(),
+            );
+            return vec![];
+        };
+        if self.plan.failure.is_some() || self.plan.flagged.is_some() {
+            self.status = Some("nothing to save: there is no valid plan on screen".into());
+            return vec![];
+        }
+        let stem = part_path
+            .file_stem()
+            .map_or("part".into(), |s| s.to_string_lossy().into_owned());
+        let dest = PathBuf::from("plans").join(format!("{stem}.toml"));
+        let plan = plan::Plan {
+            options: self.opts.clone(),
+            planner: plan::Planner::Bfs,
+            initial: self.plan.initial.clone(),
+            stages: self.plan.stages.clone(),
+            final_stable: self.plan.final_set.first().copied().unwrap_or(0),
+            final_tilt: self.plan.final_tilt.0,
+            final_tilt_angle: self.plan.final_tilt.1,
+            final_warnings: self.plan.final_warnings.clone(),
+            notes: vec![],
+        };
+        let rel = crate::plan::file::relative_path(std::path::Path::new("plans"), &part_path);
+        let bytes = self.part_text.clone().unwrap_or_default();
+        let file = PlanFile::from_plan(
+            &plan,
+            &self.pf,
+            &self.part.name,
+            &rel.to_string_lossy().replace('\\', "/"),
+            bytes.as_bytes(),
+        );
+        match file.to_toml() {
+            Ok(text) => vec![Effect::Save { path: dest, text }],
+            Err(e) => {
+                self.error = Some(format!("error: cannot write the plan: {e}"));
+                vec![]
+            }
+        }
+    }
+
+    /// Possible orientations at the current step (after it).
+    pub fn possible(&self) -> Vec<usize> {
+        self.possible_at(self.step)
+    }
+
+    /// Possible orientations after step `i`.
+    pub fn possible_at(&self, i: usize) -> Vec<usize> {
+        match self.steps.get(i) {
+            Some(Step {
+                kind: StepKind::InitialCatch,
+                ..
+            })
+            | None => self.plan.initial.clone(),
+            Some(Step {
+                kind: StepKind::Tilt | StepKind::Push,
+                stage: Some(k),
+            }) => self
+                .plan
+                .stages
+                .get(*k)
+                .map_or(vec![], |s| s.before.clone()),
+            Some(Step {
+                kind: StepKind::Catch,
+                stage: Some(k),
+            }) => self.plan.stages.get(*k).map_or(vec![], |s| s.after.clone()),
+            Some(Step {
+                kind: StepKind::FinalTilt,
+                ..
+            }) => self.plan.final_set.clone(),
+            Some(_) => vec![],
+        }
+    }
+
+    /// The stage the current step belongs to.
+    pub fn current_stage(&self) -> Option<&Stage> {
+        self.steps
+            .get(self.step)
+            .and_then(|s| s.stage)
+            .and_then(|k| self.plan.stages.get(k))
+    }
+
+    /// The plan's options as one line.
+    pub fn options_text(&self) -> String {
+        let name = self.opts.preset().map_or("custom", |p| p.name());
+        format!(
+            "{name} {} · min {}°",
+            self.opts.range_text(),
+            crate::angle::round_deg(self.opts.min_range_deg)
+        )
+    }
+
+    /// Degrees of a stable edge.
+    pub fn stable_deg(&self, j: usize) -> f64 {
+        self.pf
+            .stable
+            .get(j)
+            .map_or(0.0, |s| crate::angle::deg360(s.angle))
+    }
+
+    /// Radius range of the part (for scaling).
+    pub fn radius_bounds(&self) -> (f64, f64) {
+        self.radius_samples
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (_, r)| {
+                (lo.min(*r), hi.max(*r))
+            })
+    }
+
+    /// The push angle of a stage, degrees.
+    pub fn push_deg(stage: &Stage) -> f64 {
+        deg(stage.push)
+    }
+}

@@ -1,0 +1,9 @@
+//! One file per panel.
+
+pub mod diagram;
+pub mod functions;
+pub mod help;
+pub mod part_view;
+pub mod state;
+pub mod status;
+pub mod timeline;

@@ -1,0 +1,138 @@
+//! The part view: the fence and its stops at the current angle, the belt,
+//! and the part in every orientation it may be in.
+
+use nalgebra::{Point2, Vector2};
+use ratatui::Frame;
+use ratatui::layout::Rect;
+use ratatui::symbols::Marker;
+use ratatui::text::Line as TextLine;
+use ratatui::widgets::Block;
+use ratatui::widgets::canvas::{Canvas, Line, Points};
+
+use crate::tui::app::App;
+use crate::tui::scene::Scene;
+use crate::tui::theme::{Theme, label};
+
+/// Draw the part view.
+pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
+    let scene = Scene::of(app);
+    // While playing, fit the whole step's motion so the view does not jump
+    // within a step; at rest, fit what is on screen.
+    let mut b = scene.bounds(app);
+    if app.playing {
+        for ph in [0.0, 0.25, 0.5, 0.75, 1.0] {
+            let (x0, x1, y0, y1) = Scene::at(app, app.step, ph).bounds(app);
+            b = (b.0.min(x0), b.1.max(x1), b.2.min(y0), b.3.max(y1));
+        }
+    }
+    let r = scene.rmax;
+    let (mut x0, mut x1, mut y0, mut y1) =
+        (b.0 - 0.3 * r, b.1 + 0.3 * r, b.2 - 0.3 * r, b.3 + 1.0 * r);
+    // Keep proportions: a cell is about twice as tall as it is wide.
+    let inner_w = area.width.saturating_sub(2).max(1) as f64;
+    let inner_h = area.height.saturating_sub(2).max(1) as f64;
+    let want = inner_w / (2.0 * inner_h); // physical width / height of the area
+    let (w, h) = (x1 - x0, y1 - y0);
+    if w / h > want {
+        let nh = w / want;
+        let mid = 0.5 * (y0 + y1);
+        y0 = mid - nh / 2.0;
+        y1 = mid + nh / 2.0;
+    } else {
+        let nw = h * want;
+        let mid = 0.5 * (x0 + x1);
+        x0 = mid - nw / 2.0;
+        x1 = mid + nw / 2.0;
+    }
+    let title = format!(
+        " part: {} · fence {:+.1}° ",
+        app.part.name,
+        crate::angle::deg(scene.fence_angle)
+    );
+    let canvas = Canvas::default()
+        .block(Block::bordered().title(title))
+        .marker(Marker::Braille)
+        .x_bounds([x0, x1])
+        .y_bounds([y0, y1])
+        .paint(|ctx| {
+            // Belt: arrows pointing down (-y) along the top.
+            let n_arrows = 5;
+            for i in 0..n_arrows {
+                let x = x0 + (i as f64 + 0.5) * (x1 - x0) / n_arrows as f64;
+                ctx.print(x, y1 - 0.04 * (y1 - y0), TextLine::styled("↓", theme.dim()));
+            }
+            ctx.print(
+                x0 + 0.01 * (x1 - x0),
+                y0 + 0.06 * (y1 - y0),
+                TextLine::styled("belt ↓", theme.dim()),
+            );
+            // Fence and stops.
+            let dir = Vector2::new(scene.fence_angle.cos(), scene.fence_angle.sin());
+            let nrm = Vector2::new(-dir.y, dir.x);
+            let a = Point2::from(-dir * scene.fence_len / 2.0);
+            let bb = Point2::from(dir * scene.fence_len / 2.0);
+            ctx.draw(&Line::new(a.x, a.y, bb.x, bb.y, theme.fence()));
+            for (end, stop) in [
+                (a, crate::mechanics::Stop::Left),
+                (bb, crate::mechanics::Stop::Right),
+            ] {
+                let top = end + nrm * 0.7 * r;
+                ctx.draw(&Line::new(end.x, end.y, top.x, top.y, theme.fence()));
+                if scene.stop == Some(stop) {
+                    let q = end + nrm * 0.9 * r;
+                    ctx.print(q.x, q.y, TextLine::styled("■", theme.fence()));
+                }
+            }
+            ctx.print(0.0, -0.25 * r, TextLine::styled("◦", theme.dim()));
+            ctx.layer();
+            // The part in each possible orientation.
+            let outline = &app.part.outline;
+            let hull = &app.pf.hull;
+            for (k, pose) in scene.poses.iter().enumerate() {
+                let color = theme.class(pose.class);
+                // Poses on top of each other (at a stop): fan the labels out.
+                let twins = scene.poses[..k]
+                    .iter()
+                    .filter(|p| (p.center - pose.center).norm() < 0.2 * r)
+                    .count();
+                let n = outline.len();
+                for i in 0..n {
+                    let p = Scene::world(app, pose, outline[i]);
+                    let q = Scene::world(app, pose, outline[(i + 1) % n]);
+                    ctx.draw(&Line::new(p.x, p.y, q.x, q.y, color));
+                }
+                // Stable edges: a dot at the foot of the center on each.
+                let feet: Vec<(f64, f64)> = app
+                    .pf
+                    .stable
+                    .iter()
+                    .map(|s| {
+                        let m = hull.len();
+                        let (h0, h1) = (hull[s.edge], hull[(s.edge + 1) % m]);
+                        let foot = h0 + (h1 - h0) * s.foot;
+                        let w = Scene::world(app, pose, foot);
+                        (w.x, w.y)
+                    })
+                    .collect();
+                ctx.draw(&Points {
+                    coords: &feet,
+                    color,
+                });
+                // The resting edge, doubled just inside the part.
+                if let Some(e) = pose.resting {
+                    let m = hull.len();
+                    let (h0, h1) = (hull[e], hull[(e + 1) % m]);
+                    let inward = (app.part.center - (h0 + (h1 - h0) * 0.5)).normalize() * 0.04 * r;
+                    let p = Scene::world(app, pose, h0 + inward);
+                    let q = Scene::world(app, pose, h1 + inward);
+                    ctx.draw(&Line::new(p.x, p.y, q.x, q.y, color));
+                }
+                let c = pose.center;
+                ctx.print(c.x, c.y, TextLine::styled("+", color));
+                let lx = c.x + 0.12 * r + 0.3 * r * (twins % 8) as f64;
+                let ly = c.y + 0.35 * r + 0.3 * r * (twins / 8) as f64;
+                ctx.print(lx, ly, TextLine::styled(label(pose.class), color));
+            }
+        });
+    f.render_widget(canvas, area);
+}
