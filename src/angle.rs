@@ -81,7 +81,8 @@ pub fn in_open_arc(a: f64, lo: f64, hi: f64) -> bool {
 /// An angle in radians as degrees in `[0, 360)`, with values that round to
 /// 360 at 1e-9° shown as 0 (so `-1e-15` prints as `0`, not `360`).
 pub fn deg360(a: f64) -> f64 {
-    let d = deg(wrap_2pi(a));
+    // `+ 0.0` turns -0 into 0.
+    let d = deg(wrap_2pi(a)) + 0.0;
     if d > 360.0 - 1e-9 { 0.0 } else { d }
 }
 

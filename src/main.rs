@@ -203,8 +203,9 @@ fn check_cmd(
         let mut s = String::new();
         match &rep.status {
             CheckStatus::Valid => s.push_str(&format!(
-                "valid: {} stages bring {} to {:.3}° against the {} stop\n",
-                plan.stages.len(),
+                "valid: {} bring{} {} to {:.3}° against the {} stop\n",
+                onejoc::plan::stages_word(plan.stages.len()),
+                if plan.stages.len() == 1 { "s" } else { "" },
                 part.name,
                 plan.fin.orientation_deg,
                 plan.fin.stop.as_str()

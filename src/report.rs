@@ -357,7 +357,12 @@ pub fn plan_text(p: &PlanOut) -> String {
         );
         return s;
     }
-    let _ = writeln!(s, "{} stages (period {}°)", p.stages.len(), p.period_deg);
+    let _ = writeln!(
+        s,
+        "{} (period {}°)",
+        crate::plan::stages_word(p.stages.len()),
+        p.period_deg
+    );
     let _ = writeln!(s);
     let mut n = 1;
     let _ = writeln!(

@@ -355,3 +355,81 @@ fn default_part_parses_and_no_args_prints_it() {
     let _ = onejoc::default_part();
     assert!(onejoc::part::parse_part("x", onejoc::DEFAULT_PART_TOML, "x").is_ok());
 }
+
+#[test]
+fn render_prints_plain_frames() {
+    let out = onejoc()
+        .args([
+            "render",
+            "parts/right_triangle.toml",
+            "--step",
+            "3",
+            "--size",
+            "100x30",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let s = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(s.lines().count(), 30);
+    assert!(s.lines().all(|l| l.chars().count() <= 100));
+    assert!(!s.contains('\u{1b}'), "no escape codes");
+    assert!(s.contains("▶  3 stage 1: push"));
+    assert!(s.contains("fence +70.5°"));
+    // Too small is a message, not a panic.
+    let out = onejoc()
+        .args(["render", "parts/right_triangle.toml", "--size", "20x5"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).contains("terminal too small"));
+    // A saved plan in debugger mode, its part taken from the plan.
+    let out = onejoc()
+        .args(["render", "--plan", "plans/octagon.toml", "--step", "2"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("saved plan"));
+}
+
+#[test]
+fn render_rejects_bad_arguments() {
+    for args in [
+        vec!["render", "parts/right_triangle.toml", "--step", "0"],
+        vec!["render", "parts/right_triangle.toml", "--step", "99"],
+        vec!["render", "parts/right_triangle.toml", "--phase", "2"],
+        vec!["render"],
+    ] {
+        let out = onejoc().args(&args).output().unwrap();
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).starts_with("error:"));
+    }
+    for size in ["0x10", "abc", "80x", "5000x10"] {
+        let out = onejoc()
+            .args(["render", "parts/right_triangle.toml", "--size", size])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{size}");
+    }
+}
+
+#[test]
+fn dashboard_without_a_terminal_points_to_render() {
+    let out = onejoc().arg("parts/right_triangle.toml").output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("needs a terminal") && err.contains("onejoc render"),
+        "{err}"
+    );
+    let out = onejoc().output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+}

@@ -117,9 +117,9 @@ impl PlanFile {
     pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
         let body = toml::to_string(self)?;
         Ok(format!(
-            "# onejoc plan for {} ({} stages). Check it with: onejoc check <this file>\n{body}",
+            "# onejoc plan for {} ({}). Check it with: onejoc check <this file>\n{body}",
             self.part_name,
-            self.stages.len()
+            super::stages_word(self.stages.len())
         ))
     }
 

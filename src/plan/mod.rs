@@ -474,6 +474,15 @@ fn backchain_or_bfs(pf: &PushFunction, opts: &PlanOptions) -> Option<Plan> {
     }
 }
 
+/// "1 stage", "2 stages".
+pub fn stages_word(n: usize) -> String {
+    if n == 1 {
+        "1 stage".into()
+    } else {
+        format!("{n} stages")
+    }
+}
+
 /// Degrees of a stage's before/after sets, for output.
 pub fn degs(pf: &PushFunction, set: &[usize]) -> Vec<f64> {
     set.iter().map(|&j| out_deg(pf.stable[j].angle)).collect()

@@ -47,7 +47,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
     let title = format!(
         " part: {} · fence {:+.1}° ",
         app.part.name,
-        crate::angle::deg(scene.fence_angle)
+        crate::angle::deg(scene.fence_angle) + 0.0
     );
     let canvas = Canvas::default()
         .block(Block::bordered().title(title))
@@ -93,7 +93,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
                 // Poses on top of each other (at a stop): fan the labels out.
                 let twins = scene.poses[..k]
                     .iter()
-                    .filter(|p| (p.center - pose.center).norm() < 0.2 * r)
+                    .filter(|p| (p.center - pose.center).norm() < 0.6 * r)
                     .count();
                 let n = outline.len();
                 for i in 0..n {

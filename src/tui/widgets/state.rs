@@ -15,9 +15,8 @@ use crate::tui::theme::{Theme, label};
 pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
     let possible = app.possible();
     let mut lines: Vec<Line> = vec![Line::from(format!(
-        "{} possible orientation{} (period {:.0}°)",
+        "{} possible (period {:.0}°)",
         possible.len(),
-        if possible.len() == 1 { "" } else { "s" },
         deg(app.pf.period())
     ))];
     for &c in &possible {
@@ -28,7 +27,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
                 Style::default().fg(theme.class(c)),
             ),
             Span::raw(format!(
-                "{:>8.3}°  edge {:<3} margin {:.2}",
+                "{:>8.3}°  edge {:<3} m {:.2}",
                 app.stable_deg(c),
                 s.edge,
                 s.margin()
@@ -37,7 +36,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
     }
     if let Some(st) = app.current_stage() {
         lines.push(Line::from(format!(
-            "stage: range {:.2}° · clearance {:.2}° · margin {:.2} · tilt {:.1}°",
+            "range {:.2}° · clear {:.2}° · m {:.2} · tilt {:.1}°",
             deg(st.width()),
             deg(st.clearance),
             st.margin,

@@ -17,7 +17,7 @@ pub fn draw(f: &mut Frame, status: Rect, banner: Option<Rect>, app: &App, theme:
     let plan = match (&app.plan.failure, &app.plan.flagged) {
         (Some(_), _) => "no plan".to_string(),
         (_, Some((k, _))) => format!("breaks at stage {}", k + 1),
-        _ => format!("{} stages", app.plan.stages.len()),
+        _ => crate::plan::stages_word(app.plan.stages.len()),
     };
     let reload = app
         .last_reload

@@ -88,21 +88,19 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
     }
     let title = if app.saved.is_some() {
         format!(
-            " saved plan · {} stages · step {}/{} ",
-            app.plan.stages.len(),
+            " saved plan · {} · step {}/{} ",
+            crate::plan::stages_word(app.plan.stages.len()),
             app.step + 1,
             app.steps.len()
         )
     } else {
         format!(
-            " plan · {} stages · step {}/{} ",
-            app.plan.stages.len(),
+            " plan · {} · step {}/{} ",
+            crate::plan::stages_word(app.plan.stages.len()),
             app.step + 1,
             app.steps.len()
         )
     };
-    let p = Paragraph::new(lines)
-        .block(Block::bordered().title(title))
-        .wrap(ratatui::widgets::Wrap { trim: false });
+    let p = Paragraph::new(lines).block(Block::bordered().title(title));
     f.render_widget(p, area);
 }

@@ -1,0 +1,269 @@
+//! The dashboard core without a terminal: messages in, state and frames out.
+
+use std::path::{Path, PathBuf};
+
+use onejoc::part::load_part;
+use onejoc::plan::PlanOptions;
+use onejoc::tui::app::{App, Effect, Msg, StepKind};
+use onejoc::tui::render_text;
+use proptest::prelude::*;
+use ratatui::crossterm::event::{
+    KeyCode, KeyEvent, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
+};
+
+fn app(name: &str) -> App {
+    let path = PathBuf::from(format!("parts/{name}.toml"));
+    let part = load_part(&path).unwrap();
+    let mut a = App::new(part, Some(path.clone()), PlanOptions::default(), None).unwrap();
+    a.part_text = std::fs::read_to_string(&path).ok();
+    a.color = false;
+    a
+}
+
+fn key(a: &mut App, code: KeyCode) -> Vec<Effect> {
+    a.update(Msg::Key(KeyEvent::new(code, KeyModifiers::NONE)))
+}
+
+#[test]
+fn keys_move_through_the_plan() {
+    let mut a = app("right_triangle");
+    assert_eq!(a.steps.len(), 8); // catch, 2 x (tilt, push, catch), final tilt
+    assert_eq!(a.step, 0);
+    key(&mut a, KeyCode::Right);
+    assert_eq!(a.steps[a.step].kind, StepKind::Tilt);
+    key(&mut a, KeyCode::Char('l'));
+    assert_eq!(a.steps[a.step].kind, StepKind::Push);
+    assert_eq!(a.possible().len(), 3);
+    key(&mut a, KeyCode::Right);
+    assert_eq!(a.steps[a.step].kind, StepKind::Catch);
+    assert_eq!(a.possible().len(), 2);
+    key(&mut a, KeyCode::End);
+    assert_eq!(a.step, 7);
+    assert_eq!(a.steps[a.step].kind, StepKind::FinalTilt);
+    assert_eq!(a.possible().len(), 1);
+    key(&mut a, KeyCode::Right);
+    assert_eq!(a.step, 7, "stays on the last step");
+    key(&mut a, KeyCode::Char('h'));
+    assert_eq!(a.step, 6);
+    key(&mut a, KeyCode::Home);
+    assert_eq!(a.step, 0);
+    key(&mut a, KeyCode::Left);
+    assert_eq!(a.step, 0);
+}
+
+#[test]
+fn presets_and_min_range_replan() {
+    let mut a = app("half_turn");
+    assert_eq!(a.plan.stages.len(), 1);
+    key(&mut a, KeyCode::Char('p')); // full -> half
+    assert_eq!(a.opts.push_range_deg, [-90.0, 90.0]);
+    assert!(
+        a.plan.failure.is_some(),
+        "the half-turn part needs a push near 180°"
+    );
+    assert!(render_text(&a, 120, 40).contains("not orientable"));
+    key(&mut a, KeyCode::Char('P')); // back to full
+    assert_eq!(a.opts.push_range_deg, [-180.0, 180.0]);
+    assert!(a.plan.failure.is_none());
+    let mut t = app("right_triangle");
+    key(&mut t, KeyCode::Char('+'));
+    assert_eq!(t.opts.min_range_deg, 6.0);
+    key(&mut t, KeyCode::Char('-'));
+    key(&mut t, KeyCode::Char('-'));
+    assert_eq!(t.opts.min_range_deg, 4.0);
+    for _ in 0..10 {
+        key(&mut t, KeyCode::Char('-'));
+    }
+    assert_eq!(t.opts.min_range_deg, 0.0);
+    assert_eq!(t.plan.stages.len(), 2);
+}
+
+#[test]
+fn play_animates_through_steps_on_ticks() {
+    let mut a = app("right_triangle");
+    key(&mut a, KeyCode::Char(' '));
+    assert!(a.playing);
+    assert_eq!(a.phase, 0.0);
+    a.update(Msg::Tick(0.7));
+    assert_eq!(a.step, 0);
+    assert!(a.phase > 0.4 && a.phase < 0.6);
+    a.update(Msg::Tick(0.8));
+    assert_eq!(a.step, 1);
+    for _ in 0..100 {
+        a.update(Msg::Tick(0.5));
+    }
+    assert_eq!(a.step, 7);
+    assert!(!a.playing, "stops at the end");
+    key(&mut a, KeyCode::Char(' '));
+    assert_eq!(a.step, 0, "playing again from the end restarts");
+    key(&mut a, KeyCode::Char(' '));
+    assert!(!a.playing);
+    let before = (a.step, a.phase);
+    a.update(Msg::Tick(10.0));
+    assert_eq!((a.step, a.phase), before, "ticks do nothing while paused");
+}
+
+#[test]
+fn help_quit_and_mouse() {
+    let mut a = app("right_triangle");
+    key(&mut a, KeyCode::Char('?'));
+    assert!(a.help);
+    assert!(render_text(&a, 120, 40).contains("keys (? to close)"));
+    key(&mut a, KeyCode::Esc);
+    assert!(!a.help && !a.quit, "Esc closes the help first");
+    a.update(Msg::Resize(120, 40));
+    let t = a.areas().unwrap().timeline_inner;
+    a.update(Msg::Mouse(MouseEvent {
+        kind: MouseEventKind::Down(MouseButton::Left),
+        column: t.x + 3,
+        row: t.y + 4,
+        modifiers: KeyModifiers::NONE,
+    }));
+    assert_eq!(a.step, 4);
+    a.update(Msg::Mouse(MouseEvent {
+        kind: MouseEventKind::ScrollDown,
+        column: 0,
+        row: 0,
+        modifiers: KeyModifiers::NONE,
+    }));
+    assert_eq!(a.step, 5);
+    key(&mut a, KeyCode::Char('q'));
+    assert!(a.quit);
+    let mut b = app("square");
+    b.update(Msg::Key(KeyEvent::new(
+        KeyCode::Char('c'),
+        KeyModifiers::CONTROL,
+    )));
+    assert!(b.quit);
+}
+
+#[test]
+fn save_asks_the_runner_to_write_a_checkable_plan() {
+    let mut a = app("right_triangle");
+    let eff = key(&mut a, KeyCode::Char('s'));
+    let [Effect::Save { path, text }] = eff.as_slice() else {
+        panic!("{eff:?}")
+    };
+    assert_eq!(path, Path::new("plans/right_triangle.toml"));
+    let f = onejoc::plan::file::PlanFile::from_toml(text).unwrap();
+    assert_eq!(f.part, "../parts/right_triangle.toml");
+    assert_eq!(f.stages.len(), 2);
+    // The bundled part has no file to name.
+    let mut d = App::new(onejoc::default_part(), None, PlanOptions::default(), None).unwrap();
+    assert!(key(&mut d, KeyCode::Char('s')).is_empty());
+    assert!(d.status.as_deref().unwrap().contains("bundled"));
+}
+
+#[test]
+fn a_saved_plan_that_no_longer_collapses_is_flagged() {
+    let text = std::fs::read_to_string("plans/right_triangle.toml").unwrap();
+    let mut f = onejoc::plan::file::PlanFile::from_toml(&text).unwrap();
+    f.stages.truncate(1);
+    let part = load_part(Path::new("parts/right_triangle.toml")).unwrap();
+    let a = App::new(
+        part,
+        None,
+        f.options.clone(),
+        Some((PathBuf::from("plans/x.toml"), f)),
+    )
+    .unwrap();
+    let (k, why) = a.plan.flagged.clone().unwrap();
+    assert_eq!(k, 0);
+    assert!(why.contains("leaves 2 orientations"), "{why}");
+    let frame = render_text(&a, 120, 40);
+    assert!(frame.contains("breaks at stage 1"), "{frame}");
+}
+
+#[test]
+fn reload_keeps_the_last_good_part_and_the_step() {
+    let mut a = app("right_triangle");
+    key(&mut a, KeyCode::Right);
+    key(&mut a, KeyCode::Right);
+    let good = a.part.clone();
+    a.update(Msg::PartText {
+        text: "vertices = [[0, 0], [60, 0]".into(),
+        at: "12:00:00".into(),
+    });
+    assert_eq!(a.part, good);
+    let e = a.error.clone().unwrap();
+    assert!(e.starts_with("error: parts/right_triangle.toml:1:"), "{e}");
+    assert_eq!(a.step, 2);
+    let frame = render_text(&a, 120, 40);
+    assert!(
+        frame.contains("error: parts/right_triangle.toml:1:"),
+        "{frame}"
+    );
+    // A fixed file recovers and keeps the step.
+    a.update(Msg::PartText {
+        text: "vertices = [[0, 0], [80, 0], [0, 30]]\n".into(),
+        at: "12:00:01".into(),
+    });
+    assert!(a.error.is_none());
+    assert_eq!(a.step, 2);
+    assert_eq!(a.reloads, 1);
+    assert_eq!(a.last_reload.as_deref(), Some("12:00:01"));
+    // Identical content does not replan.
+    a.update(Msg::PartText {
+        text: "vertices = [[0, 0], [80, 0], [0, 30]]\n".into(),
+        at: "12:00:02".into(),
+    });
+    assert_eq!(a.reloads, 1);
+    a.update(Msg::PartMissing {
+        why: "the file is gone".into(),
+    });
+    assert!(
+        a.error
+            .as_deref()
+            .unwrap()
+            .contains("waiting for parts/right_triangle.toml")
+    );
+}
+
+fn snap(name: &str, a: &App, w: u16, h: u16) {
+    insta::assert_snapshot!(name, render_text(a, w, h));
+}
+
+#[test]
+fn snapshots() {
+    let mut t = app("right_triangle");
+    snap("triangle_120x40_step1", &t, 120, 40);
+    snap("triangle_80x24_step1", &t, 80, 24);
+    t.step = 2;
+    snap("triangle_120x40_step3_push", &t, 120, 40);
+    t.step = 3;
+    snap("triangle_200x60_step4_catch", &t, 200, 60);
+    t.step = 7;
+    snap("triangle_120x40_step8_final", &t, 120, 40);
+    t.step = 3;
+    t.phase = 0.5;
+    snap("triangle_120x40_step4_mid_catch", &t, 120, 40);
+    snap("triangle_too_small", &t, 60, 20);
+    let mut o = app("octagon");
+    snap("octagon_120x40_step1", &o, 120, 40);
+    o.step = 5;
+    snap("octagon_120x40_step6", &o, 120, 40);
+    let s = app("square");
+    snap("square_80x24", &s, 80, 24);
+    let mut l = app("l_bracket");
+    l.step = 3;
+    snap("l_bracket_120x40_step4", &l, 120, 40);
+    let mut h = app("rectangle");
+    h.help = true;
+    snap("rectangle_help_100x30", &h, 100, 30);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(60))]
+
+    #[test]
+    fn any_size_renders_without_panic(w in 1u16..=300, h in 1u16..=100, step in 0usize..12, phase in 0.0f64..=1.0, err in any::<bool>()) {
+        let mut a = app("octagon");
+        a.step = step.min(a.steps.len() - 1);
+        a.phase = phase;
+        if err {
+            a.error = Some("error: something".into());
+        }
+        let text = render_text(&a, w, h);
+        prop_assert_eq!(text.lines().count(), h as usize);
+    }
+}
