@@ -91,8 +91,8 @@ pub enum Command {
 /// Which planner to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum PlannerArg {
-    /// Breadth-first search; with minimum range 0, backchaining when the
-    /// search hits its state limit.
+    /// Backchaining for minimum range 0 (polynomial, same length),
+    /// breadth-first search under the rule otherwise.
     Auto,
     /// Breadth-first search under the paper's rule.
     Bfs,

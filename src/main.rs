@@ -104,10 +104,7 @@ fn run_planner(
             backchain()
         }
         PlannerArg::Bfs => onejoc::plan::plan(pf, opts),
-        PlannerArg::Auto => match onejoc::plan::plan(pf, opts) {
-            PlanOutcome::SearchLimit { .. } if opts.min_range_deg == 0.0 => backchain(),
-            other => other,
-        },
+        PlannerArg::Auto => onejoc::plan::plan_auto(pf, opts),
     })
 }
 

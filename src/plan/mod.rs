@@ -415,6 +415,21 @@ pub fn plan(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
     }
 }
 
+/// The planner for interactive use and the CLI's default: backchaining
+/// (polynomial, exact, the same shortest length) for minimum range 0, the
+/// breadth-first search under the rule otherwise.
+pub fn plan_auto(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
+    if opts.min_range_deg == 0.0 {
+        return match backchain::plan_backchain(pf, opts) {
+            Ok(p) => PlanOutcome::Plan(p),
+            Err(_) => PlanOutcome::NotOrientable {
+                reason: explain_failure(pf, opts),
+            },
+        };
+    }
+    plan(pf, opts)
+}
+
 /// Why no plan exists under `opts`, and what would work instead.
 pub fn explain_failure(pf: &PushFunction, opts: &PlanOptions) -> String {
     let what = format!(

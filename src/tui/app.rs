@@ -149,7 +149,7 @@ pub fn plan_view(pf: &PushFunction, opts: &PlanOptions, saved: Option<&PlanFile>
         final_warnings: vec![],
     };
     match saved {
-        None => match plan::plan(pf, opts) {
+        None => match plan::plan_auto(pf, opts) {
             PlanOutcome::Plan(p) => {
                 v.final_set = vec![p.final_stable];
                 v.final_tilt = (p.final_tilt, p.final_tilt_angle);
