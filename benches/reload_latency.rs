@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 
 use onejoc::part::samples::wobbly_circle;
 use onejoc::plan::PlanOptions;
-use onejoc::tui::app::{App, Msg};
+use onejoc::tui::app::App;
 use onejoc::tui::view;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
