@@ -267,3 +267,34 @@ proptest! {
         prop_assert_eq!(text.lines().count(), h as usize);
     }
 }
+
+#[test]
+fn readme_lists_every_key_binding() {
+    let readme = std::fs::read_to_string("README.md").unwrap();
+    for b in onejoc::tui::keys::KEYS {
+        let row = format!("| `{}` | {} |", b.label, b.help);
+        assert!(readme.contains(&row), "README lacks {row}");
+    }
+}
+
+#[test]
+fn readme_frames_are_what_render_draws() {
+    let readme = std::fs::read_to_string("README.md").unwrap();
+    for (file, part, step) in [
+        ("assets/triangle_step4_catch.txt", "right_triangle", 4),
+        ("assets/octagon_step1.txt", "octagon", 1),
+    ] {
+        let mut a = app(part);
+        a.step = step - 1;
+        let frame = render_text(&a, 100, 32);
+        let saved = std::fs::read_to_string(file).unwrap();
+        assert_eq!(
+            frame, saved,
+            "{file} is stale: regenerate with onejoc render"
+        );
+        assert!(
+            readme.contains(frame.trim_end()),
+            "README does not show {file}"
+        );
+    }
+}
