@@ -53,6 +53,44 @@ pub enum Command {
         /// Save the plan as a plan file (TOML), e.g. plans/NAME.toml.
         #[arg(long, value_name = "FILE")]
         out: Option<PathBuf>,
+        /// Write the fence command profile (time, angle, angular velocity,
+        /// step) to FILE.csv or FILE.json.
+        #[arg(long, value_name = "FILE")]
+        trajectory: Option<PathBuf>,
+        /// Sample rate of the trajectory, Hz.
+        #[arg(long, value_name = "HZ", default_value_t = 50.0)]
+        sample_rate: f64,
+    },
+    /// Run a plan many times from random starts in the kinematic simulator.
+    Simulate {
+        /// Part file (TOML); optional with --plan.
+        part: Option<PathBuf>,
+        /// Simulate this saved plan instead of planning.
+        #[arg(long, value_name = "PLAN")]
+        plan: Option<PathBuf>,
+        /// Number of trials.
+        #[arg(long, default_value_t = 1000)]
+        trials: usize,
+        /// Seed (the same seed gives the same trials).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Standard deviation of the error on every push, degrees.
+        #[arg(long, value_name = "SD", default_value_t = 0.0)]
+        push_noise_deg: f64,
+        /// Standard deviation of the error on every tilt, degrees.
+        #[arg(long, value_name = "SD", default_value_t = 0.0)]
+        tilt_noise_deg: f64,
+        /// Standard deviation of the true center of friction, per axis, mm.
+        #[arg(long, value_name = "MM", default_value_t = 0.0)]
+        center_noise: f64,
+        /// Replay the one trial with this seed (from a report) and print its events.
+        #[arg(long, value_name = "SEED")]
+        replay: Option<u64>,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        opts: PlanArgs,
     },
     /// Print the frame the dashboard would show at a step, as plain text.
     Render {
@@ -131,6 +169,22 @@ pub struct PlanArgs {
     /// Which planner to run.
     #[arg(long, value_enum, default_value_t = PlannerArg::Auto)]
     pub planner: PlannerArg,
+    /// Belt speed, mm/s.
+    #[arg(long, value_name = "MM_S", default_value_t = 20.0)]
+    pub belt_speed: f64,
+    /// Push speed of the fence, °/s.
+    #[arg(long, value_name = "DEG_S", default_value_t = 30.0)]
+    pub push_speed: f64,
+    /// Tilt speed of the fence, °/s.
+    #[arg(long, value_name = "DEG_S", default_value_t = 6.0)]
+    pub tilt_speed: f64,
+    /// Fence length, mm (default: 8 x the part's largest radius).
+    #[arg(long, value_name = "MM")]
+    pub fence_length: Option<f64>,
+    /// Roll the fence on a pivot circle of this radius (mm) instead of a
+    /// fixed joint.
+    #[arg(long, value_name = "MM")]
+    pub rolling_pivot: Option<f64>,
 }
 
 impl PlanArgs {
@@ -149,6 +203,17 @@ impl PlanArgs {
             min_range_deg: self.min_range,
             tilt_cap_deg: self.tilt_cap,
             max_states: self.max_states.max(1),
+            machine: onejoc::sim::Machine {
+                belt_speed: self.belt_speed,
+                push_speed_deg: self.push_speed,
+                tilt_speed_deg: self.tilt_speed,
+                fence_length: self.fence_length.unwrap_or(0.0),
+                pivot: match self.rolling_pivot {
+                    Some(radius) => onejoc::sim::Pivot::Rolling { radius },
+                    None => onejoc::sim::Pivot::Fixed,
+                },
+                ..onejoc::sim::Machine::default()
+            },
         }
     }
 }

@@ -9,6 +9,7 @@ pub mod mechanics;
 pub mod part;
 pub mod plan;
 pub mod report;
+pub mod sim;
 pub mod tui;
 pub mod watch;
 

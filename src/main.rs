@@ -108,11 +108,154 @@ fn run_planner(
     })
 }
 
+#[allow(clippy::too_many_arguments)]
+fn simulate_cmd(
+    part_arg: Option<&Path>,
+    plan_arg: Option<&Path>,
+    args: &PlanArgs,
+    n: usize,
+    seed: u64,
+    noise: onejoc::sim::trials::Noise,
+    replay: Option<u64>,
+    json: bool,
+) -> Result<(), Failure> {
+    use onejoc::sim::{Program, trials};
+    for (what, x) in [
+        ("--push-noise-deg", noise.push_deg),
+        ("--tilt-noise-deg", noise.tilt_deg),
+        ("--center-noise", noise.center_mm),
+    ] {
+        if !(x.is_finite() && x >= 0.0) {
+            return Err(Failure::Message(format!("{what} must be a number >= 0")));
+        }
+    }
+    let saved = match plan_arg {
+        Some(p) => Some(load_plan(p)?),
+        None => None,
+    };
+    let part_path: PathBuf = match (part_arg, &saved, plan_arg) {
+        (Some(p), _, _) => p.to_path_buf(),
+        (None, Some(f), Some(pp)) => pp.parent().unwrap_or(Path::new(".")).join(&f.part),
+        _ => {
+            return Err(Failure::Message(
+                "simulate needs a PART (or --plan PLAN)".into(),
+            ));
+        }
+    };
+    let part = load_part(&part_path)?;
+    let pf = push_function(&part, &part_path)?;
+    let (prog, machine) = match &saved {
+        Some(f) => {
+            f.options
+                .validate()
+                .map_err(|e| Failure::Message(e.to_string()))?;
+            (
+                Program::of_file(&part, &pf, f, &f.options.machine),
+                f.options.machine.clone(),
+            )
+        }
+        None => {
+            let opts = args.options();
+            match run_planner(&pf, &opts, args.planner)? {
+                PlanOutcome::Plan(p) => (
+                    Program::of_plan(&part, &pf, &p, &opts.machine),
+                    opts.machine.clone(),
+                ),
+                PlanOutcome::NotOrientable { reason } | PlanOutcome::SearchLimit { reason, .. } => {
+                    return Err(Failure::Message(format!("nothing to simulate: {reason}")));
+                }
+            }
+        }
+    };
+    if let Some(ts) = replay {
+        let r = trials::one_trial(&part, &pf, &prog, &machine, noise, ts, true);
+        if json {
+            let s =
+                serde_json::to_string_pretty(&r).map_err(|e| Failure::Message(e.to_string()))?;
+            return out(&format!("{s}\n"));
+        }
+        let mut s = String::new();
+        for e in &r.events {
+            s.push_str(&format!("{:>9.3} s  {}\n", e.t, e.what));
+        }
+        s.push_str(&match r.failure {
+            None => format!("success in {:.2} s\n", r.time),
+            Some(f) => format!("failed: {}\n", f.name()),
+        });
+        return out(&s);
+    }
+    let rep = trials::trials(&part, &pf, &prog, &machine, noise, n, seed);
+    if json {
+        let s = serde_json::to_string_pretty(&rep).map_err(|e| Failure::Message(e.to_string()))?;
+        return out(&format!("{s}\n"));
+    }
+    let mut s = format!(
+        "{}: {} of {} trials succeeded ({:.2}%, 95% CI {:.2}%..{:.2}%), mean cycle {:.2} s\n",
+        part.name,
+        rep.successes,
+        rep.trials,
+        100.0 * rep.success_rate,
+        100.0 * rep.ci95[0],
+        100.0 * rep.ci95[1],
+        rep.mean_time_s
+    );
+    s.push_str("final orientations:");
+    for (k, c) in &rep.final_deg {
+        s.push_str(&format!(" {k}°×{c}"));
+    }
+    s.push('\n');
+    for (mode, c) in &rep.failures {
+        s.push_str(&format!(
+            "failure {mode}: {} (replay: --replay {})\n",
+            c.count, c.example_seed
+        ));
+    }
+    out(&s)
+}
+
+fn write_trajectory(
+    part: &onejoc::part::Part,
+    pf: &PushFunction,
+    p: &onejoc::plan::Plan,
+    dest: &Path,
+    rate: f64,
+) -> Result<(), Failure> {
+    if !(rate.is_finite() && rate > 0.0 && rate <= 10_000.0) {
+        return Err(Failure::Message(
+            "--sample-rate must be above 0 and at most 10000 Hz".into(),
+        ));
+    }
+    let m = &p.options.machine;
+    let prog = onejoc::sim::Program::of_plan(part, pf, p, m);
+    let rows = prog.fence_profile(part, m, rate);
+    let text = if dest.extension().is_some_and(|e| e == "json") {
+        let samples: Vec<serde_json::Value> = rows
+            .iter()
+            .map(|(t, a, w, step)| {
+                serde_json::json!({"t_s": t, "fence_deg": a, "fence_deg_per_s": w, "step": step})
+            })
+            .collect();
+        serde_json::to_string_pretty(
+            &serde_json::json!({"sample_rate_hz": rate, "samples": samples}),
+        )
+        .map_err(|e| Failure::Message(e.to_string()))?
+    } else {
+        let mut s = String::from("t_s,fence_deg,fence_deg_per_s,step\n");
+        for (t, a, w, step) in rows {
+            s.push_str(&format!("{t:.4},{a:.6},{w:.6},{step}\n"));
+        }
+        s
+    };
+    std::fs::write(dest, text).map_err(|e| Failure::Message(format!("{}: {e}", dest.display())))
+}
+
 fn plan_cmd(
     path: &Path,
     args: &PlanArgs,
     json: bool,
     out_path: Option<&Path>,
+    traj: Option<&Path>,
+    rate: f64,
 ) -> Result<(), Failure> {
     let part = load_part(path)?;
     let pf = push_function(&part, path)?;
@@ -142,6 +285,9 @@ fn plan_cmd(
         if !json {
             eprintln!("saved {}", dest.display());
         }
+    }
+    if let (Some(dest), PlanOutcome::Plan(p)) = (traj, &outcome) {
+        write_trajectory(&part, &pf, p, dest, rate)?;
     }
     if json {
         let s = serde_json::to_string_pretty(&rep).map_err(|e| Failure::Message(e.to_string()))?;
@@ -322,7 +468,46 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
             opts,
             json,
             out,
-        }) => plan_cmd(&part, &opts, json, out.as_deref()).map(|_| ExitCode::SUCCESS),
+            trajectory,
+            sample_rate,
+        }) => plan_cmd(
+            &part,
+            &opts,
+            json,
+            out.as_deref(),
+            trajectory.as_deref(),
+            sample_rate,
+        )
+        .map(|_| ExitCode::SUCCESS),
+        Some(Command::Simulate {
+            part,
+            plan,
+            trials,
+            seed,
+            push_noise_deg,
+            tilt_noise_deg,
+            center_noise,
+            replay,
+            json,
+            opts,
+        }) => {
+            let noise = onejoc::sim::trials::Noise {
+                push_deg: push_noise_deg,
+                tilt_deg: tilt_noise_deg,
+                center_mm: center_noise,
+            };
+            simulate_cmd(
+                part.as_deref(),
+                plan.as_deref(),
+                &opts,
+                trials,
+                seed,
+                noise,
+                replay,
+                json,
+            )
+            .map(|_| ExitCode::SUCCESS)
+        }
         Some(Command::Check { plan, part, json }) => check_cmd(&plan, part.as_deref(), json),
         Some(Command::Render {
             part,

@@ -265,6 +265,44 @@ pub struct PlanOut {
     pub final_warnings: Vec<String>,
     /// Remarks.
     pub notes: Vec<String>,
+    /// Cycle time at the machine's speeds.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cycle: Option<CycleOut>,
+}
+
+/// Cycle time of a plan.
+#[derive(Debug, Serialize)]
+pub struct CycleOut {
+    /// Each step's time; `bound` marks upper bounds (catches, slides) as
+    /// opposed to exact fence motions.
+    pub steps: Vec<crate::sim::StepTime>,
+    /// Total, s (an upper bound).
+    pub total_s: f64,
+    /// Parts per minute at that cycle time (a lower bound).
+    pub parts_per_minute: f64,
+    /// The machine.
+    pub machine: crate::sim::Machine,
+}
+
+/// The cycle time of a plan on its options' machine.
+pub fn cycle(part: &Part, pf: &PushFunction, p: &crate::plan::Plan) -> CycleOut {
+    let m = &p.options.machine;
+    let prog = crate::sim::Program::of_plan(part, pf, p, m);
+    let steps: Vec<crate::sim::StepTime> = prog
+        .step_times(part, m)
+        .into_iter()
+        .map(|mut s| {
+            s.seconds = r9(s.seconds);
+            s
+        })
+        .collect();
+    let total: f64 = steps.iter().map(|s| s.seconds).sum();
+    CycleOut {
+        steps,
+        total_s: r9(total),
+        parts_per_minute: r9(if total > 0.0 { 60.0 / total } else { 0.0 }),
+        machine: m.clone(),
+    }
 }
 
 /// Build the plan report.
@@ -293,6 +331,7 @@ pub fn plan_report(
         final_stop: None,
         final_warnings: vec![],
         notes: vec![],
+        cycle: None,
     };
     match outcome {
         PlanOutcome::NotOrientable { reason } | PlanOutcome::SearchLimit { reason, .. } => {
@@ -330,6 +369,7 @@ pub fn plan_report(
             out.final_stop = Some(p.final_tilt.stop().as_str());
             out.final_warnings = p.final_warnings.iter().map(|w| w.to_string()).collect();
             out.notes = p.notes.clone();
+            out.cycle = Some(cycle(part, pf, p));
         }
     }
     out
@@ -418,6 +458,27 @@ pub fn plan_text(p: &PlanOut) -> String {
     );
     for note in &p.notes {
         let _ = writeln!(s, "note: {note}");
+    }
+    if let Some(c) = &p.cycle {
+        let _ = writeln!(s);
+        let _ = writeln!(
+            s,
+            "cycle time at belt {} mm/s, pushes {}°/s, tilts {}°/s: at most {:.1} s ({:.2} parts/min)",
+            c.machine.belt_speed,
+            c.machine.push_speed_deg,
+            c.machine.tilt_speed_deg,
+            c.total_s,
+            c.parts_per_minute
+        );
+        for st in &c.steps {
+            let _ = writeln!(
+                s,
+                "  {:<22} {}{:>7.2} s",
+                st.step,
+                if st.bound { "<=" } else { "  " },
+                st.seconds
+            );
+        }
     }
     s
 }

@@ -67,6 +67,10 @@ pub struct PlanOptions {
     /// Bound on the states the breadth-first search may visit.
     #[serde(default = "default_max_states")]
     pub max_states: usize,
+    /// The machine the plan runs on (speeds, fence, pivot), for timing and
+    /// simulation.
+    #[serde(default)]
+    pub machine: crate::sim::Machine,
 }
 
 fn default_max_states() -> usize {
@@ -80,6 +84,7 @@ impl Default for PlanOptions {
             min_range_deg: DEFAULT_MIN_RANGE_DEG,
             tilt_cap_deg: DEFAULT_TILT_CAP_DEG,
             max_states: DEFAULT_MAX_STATES,
+            machine: crate::sim::Machine::default(),
         }
     }
 }
@@ -96,6 +101,11 @@ pub enum OptionsError {
     /// The tilt cap is out of `(0, 90)`.
     #[error("tilt cap {0}° must be above 0 and below 90")]
     BadTiltCap(f64),
+    /// A machine speed or length is not a positive number.
+    #[error(
+        "belt, push and tilt speeds and the pivot radius must be positive numbers, the fence length positive (or 0 for the default)"
+    )]
+    BadMachine,
 }
 
 impl PlanOptions {
@@ -121,6 +131,21 @@ impl PlanOptions {
         let t = self.tilt_cap_deg;
         if !(t.is_finite() && t > 0.0 && t < 90.0) {
             return Err(OptionsError::BadTiltCap(t));
+        }
+        let mc = &self.machine;
+        let positive = |x: f64| x.is_finite() && x > 0.0;
+        let pivot_ok = match mc.pivot {
+            crate::sim::Pivot::Fixed => true,
+            crate::sim::Pivot::Rolling { radius } => positive(radius),
+        };
+        if !(positive(mc.belt_speed)
+            && positive(mc.push_speed_deg)
+            && positive(mc.tilt_speed_deg)
+            && mc.fence_length.is_finite()
+            && mc.fence_length >= 0.0
+            && pivot_ok)
+        {
+            return Err(OptionsError::BadMachine);
         }
         Ok(())
     }
