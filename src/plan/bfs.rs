@@ -18,7 +18,7 @@ use crate::mechanics::PushFunction;
 #[derive(Debug, Clone, PartialEq)]
 pub enum BfsResult {
     /// A shortest plan.
-    Found(Plan),
+    Found(Box<Plan>),
     /// Every reachable state was visited; none is a single orientation.
     Exhausted {
         /// States visited.
@@ -87,7 +87,7 @@ fn pushes_to(nodes: &[Node], mut i: usize) -> Vec<f64> {
 
 fn found(pf: &PushFunction, opts: &PlanOptions, nodes: &[Node], i: usize) -> BfsResult {
     match assemble(pf, &pushes_to(nodes, i), opts, Planner::Bfs) {
-        Some(p) => BfsResult::Found(p),
+        Some(p) => BfsResult::Found(Box::new(p)),
         None => BfsResult::Exhausted {
             states: nodes.len(),
         },
@@ -107,7 +107,9 @@ pub fn plan_bfs(pf: &PushFunction, opts: &PlanOptions) -> BfsResult {
     let q = pf.classes();
     if q == 1 {
         return assemble(pf, &[], opts, Planner::Bfs)
-            .map_or(BfsResult::Exhausted { states: 1 }, BfsResult::Found);
+            .map_or(BfsResult::Exhausted { states: 1 }, |p| {
+                BfsResult::Found(Box::new(p))
+            });
     }
     // When not even minimum range 0 orients the part (backchaining, exact
     // and polynomial), no plan exists under any positive minimum range.
@@ -189,7 +191,9 @@ pub fn plan_bfs_plain(pf: &PushFunction, opts: &PlanOptions) -> BfsResult {
     let q = pf.classes();
     if q == 1 {
         return assemble(pf, &[], opts, Planner::Bfs)
-            .map_or(BfsResult::Exhausted { states: 1 }, BfsResult::Found);
+            .map_or(BfsResult::Exhausted { states: 1 }, |p| {
+                BfsResult::Found(Box::new(p))
+            });
     }
     let start = ClassSet::full(q);
     let mut nodes: Vec<Node> = vec![Node {

@@ -402,7 +402,7 @@ pub fn final_tilt(pf: &PushFunction, final_stable: usize, cap: f64) -> (TiltDir,
 /// the paper's rule, explaining in words what would work when nothing does.
 pub fn plan(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
     match bfs::plan_bfs(pf, opts) {
-        bfs::BfsResult::Found(p) => PlanOutcome::Plan(p),
+        bfs::BfsResult::Found(p) => PlanOutcome::Plan(*p),
         bfs::BfsResult::Exhausted { states: _ } => PlanOutcome::NotOrientable {
             reason: explain_failure(pf, opts),
         },
@@ -484,7 +484,7 @@ fn backchain_or_bfs(pf: &PushFunction, opts: &PlanOptions) -> Option<Plan> {
         return backchain::plan_backchain(pf, opts).ok();
     }
     match bfs::plan_bfs(pf, opts) {
-        bfs::BfsResult::Found(p) => Some(p),
+        bfs::BfsResult::Found(p) => Some(*p),
         _ => None,
     }
 }

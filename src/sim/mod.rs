@@ -415,6 +415,16 @@ pub fn gauss(g: &mut crate::part::samples::Lcg) -> f64 {
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
+/// Where a run starts: the center's position along the fence and the
+/// orientation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Start {
+    /// Center position along the fence, mm from its middle.
+    pub x: f64,
+    /// Orientation, radians.
+    pub theta: f64,
+}
+
 /// Run `prog` on the part whose true push function is `pf` (its center may
 /// differ from the one the plan was made for), from center position `x0`
 /// along the fence and orientation `theta0`.
@@ -423,11 +433,14 @@ pub fn run(
     pf: &PushFunction,
     prog: &Program,
     m: &Machine,
-    x0: f64,
-    theta0: f64,
+    start: Start,
     noise: &Perturbation,
     record: bool,
 ) -> Run {
+    let Start {
+        x: x0,
+        theta: theta0,
+    } = start;
     let v = m.belt_speed;
     let wp = rad(m.push_speed_deg);
     let wt = rad(m.tilt_speed_deg);
@@ -595,92 +608,6 @@ pub fn world(part: &Part, center: Point2<f64>, rot: f64, p: Point2<f64>) -> Poin
     center + Rotation2::new(rot) * (p - part.center)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn rho_c_of_a_disk_is_two_thirds_of_its_radius() {
-        let n = 2000;
-        let v: Vec<[f64; 2]> = (0..n)
-            .map(|i| {
-                let a = i as f64 * std::f64::consts::TAU / n as f64;
-                [30.0 * a.cos(), 30.0 * a.sin()]
-            })
-            .collect();
-        let part = Part::new("disk", &v, None).unwrap();
-        assert!((rho_c(&part) - 20.0).abs() < 1e-3, "{}", rho_c(&part));
-    }
-
-    #[test]
-    fn rho_c_of_a_square_by_sampling() {
-        let part = Part::new(
-            "sq",
-            &[[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]],
-            Some([3.0, 4.0]),
-        )
-        .unwrap();
-        let n = 400;
-        let mut s = 0.0;
-        for i in 0..n {
-            for k in 0..n {
-                let x = (i as f64 + 0.5) * 10.0 / n as f64;
-                let y = (k as f64 + 0.5) * 10.0 / n as f64;
-                s += ((x - 3.0).powi(2) + (y - 4.0).powi(2)).sqrt();
-            }
-        }
-        let brute = s / (n * n) as f64;
-        assert!(
-            (rho_c(&part) - brute).abs() < 1e-3,
-            "{} vs {brute}",
-            rho_c(&part)
-        );
-    }
-
-    #[test]
-    fn catch_distance_matches_numeric_integration() {
-        let part = Part::new("t", &[[0.0, 0.0], [60.0, 0.0], [0.0, 30.0]], None).unwrap();
-        let pf = PushFunction::from_part(&part).unwrap();
-        let rho = rho_c(&part);
-        for start in [100.0f64, 150.0, 200.0, 300.0, 350.0, 10.0] {
-            let th0 = rad(start);
-            let (j, y) = catch_distance(&pf, th0, rho).unwrap();
-            // Euler integration of d(theta) = p / (p^2 + rho^2) dY.
-            let mut th = th0;
-            let mut yy = 0.0;
-            let dy = 1e-4;
-            let target = pf.stable[j].angle;
-            for _ in 0..10_000_000 {
-                if angle::circ_dist(th, target) < 1e-6 {
-                    break;
-                }
-                let v = pf.hull[pf.support_vertex(th)] - pf.center;
-                let u1 = Vector2::new(-th.sin(), th.cos());
-                let r1 = v.dot(&u1); // r'(theta)
-                let p = r1.abs();
-                let dth = p / (p * p + rho * rho) * dy;
-                th -= r1.signum() * dth.min(angle::circ_dist(th, target));
-                yy += dy;
-            }
-            assert!((yy - y).abs() / y < 1e-3, "start {start}: {yy} vs {y}");
-        }
-    }
-
-    #[test]
-    fn slide_times() {
-        // Long slide: ramp then constant speed.
-        let (v, wt, phi) = (20.0, rad(6.0), rad(45.0));
-        let ramp = v * (1.0 - phi.cos()) / wt;
-        let t = slide_time(ramp + 100.0, phi, v, wt);
-        assert!((t - (phi / wt + 100.0 / (v * phi.sin()))).abs() < 1e-9);
-        // Short slide: done within the ramp.
-        let t = slide_time(ramp / 2.0, phi, v, wt);
-        assert!(t < phi / wt);
-        let back = v * (1.0 - (wt * t).cos()) / wt;
-        assert!((back - ramp / 2.0).abs() < 1e-9);
-    }
-}
-
 impl Program {
     /// The program of a saved plan as the file commands it (its own tilt
     /// angles, even where the part changed), with catch budgets from the
@@ -795,4 +722,114 @@ impl Program {
         }
         out
     }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rho_c_of_a_disk_is_two_thirds_of_its_radius() {
+        let n = 2000;
+        let v: Vec<[f64; 2]> = (0..n)
+            .map(|i| {
+                let a = i as f64 * std::f64::consts::TAU / n as f64;
+                [30.0 * a.cos(), 30.0 * a.sin()]
+            })
+            .collect();
+        let part = Part::new("disk", &v, None).unwrap();
+        assert!((rho_c(&part) - 20.0).abs() < 1e-3, "{}", rho_c(&part));
+    }
+
+    #[test]
+    fn rho_c_of_a_square_by_sampling() {
+        let part = Part::new(
+            "sq",
+            &[[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]],
+            Some([3.0, 4.0]),
+        )
+        .unwrap();
+        let n = 400;
+        let mut s = 0.0;
+        for i in 0..n {
+            for k in 0..n {
+                let x = (i as f64 + 0.5) * 10.0 / n as f64;
+                let y = (k as f64 + 0.5) * 10.0 / n as f64;
+                s += ((x - 3.0).powi(2) + (y - 4.0).powi(2)).sqrt();
+            }
+        }
+        let brute = s / (n * n) as f64;
+        assert!(
+            (rho_c(&part) - brute).abs() < 1e-3,
+            "{} vs {brute}",
+            rho_c(&part)
+        );
+    }
+
+    #[test]
+    fn catch_distance_matches_numeric_integration() {
+        let part = Part::new("t", &[[0.0, 0.0], [60.0, 0.0], [0.0, 30.0]], None).unwrap();
+        let pf = PushFunction::from_part(&part).unwrap();
+        let rho = rho_c(&part);
+        for start in [100.0f64, 150.0, 200.0, 300.0, 350.0, 10.0] {
+            let th0 = rad(start);
+            let (j, y) = catch_distance(&pf, th0, rho).unwrap();
+            // Euler integration of d(theta) = p / (p^2 + rho^2) dY.
+            let mut th = th0;
+            let mut yy = 0.0;
+            let dy = 1e-4;
+            let target = pf.stable[j].angle;
+            for _ in 0..10_000_000 {
+                if angle::circ_dist(th, target) < 1e-6 {
+                    break;
+                }
+                let v = pf.hull[pf.support_vertex(th)] - pf.center;
+                let u1 = Vector2::new(-th.sin(), th.cos());
+                let r1 = v.dot(&u1); // r'(theta)
+                let p = r1.abs();
+                let dth = p / (p * p + rho * rho) * dy;
+                th -= r1.signum() * dth.min(angle::circ_dist(th, target));
+                yy += dy;
+            }
+            assert!((yy - y).abs() / y < 1e-3, "start {start}: {yy} vs {y}");
+        }
+    }
+
+    #[test]
+    fn slide_times() {
+        // Long slide: ramp then constant speed.
+        let (v, wt, phi) = (20.0, rad(6.0), rad(45.0));
+        let ramp = v * (1.0 - phi.cos()) / wt;
+        let t = slide_time(ramp + 100.0, phi, v, wt);
+        assert!((t - (phi / wt + 100.0 / (v * phi.sin()))).abs() < 1e-9);
+        // Short slide: done within the ramp.
+        let t = slide_time(ramp / 2.0, phi, v, wt);
+        assert!(t < phi / wt);
+        let back = v * (1.0 - (wt * t).cos()) / wt;
+        assert!((back - ramp / 2.0).abs() < 1e-9);
+    }
+}
+
+/// Reference catch, independent of the push function's basins: Euler steps
+/// of the rate rule `d(theta) = p / (p^2 + rho^2) dY`, turning against the
+/// sign of `r'` (the moment of the contact force), until an edge is flush
+/// (`r'` changes sign). Returns the final orientation and `Y`.
+pub fn catch_numeric(pf: &PushFunction, theta0: f64, rho: f64, dy: f64) -> (f64, f64) {
+    let r1 = |th: f64| {
+        let v = pf.hull[pf.support_vertex(th)] - pf.center;
+        v.dot(&Vector2::new(-th.sin(), th.cos()))
+    };
+    let mut th = theta0;
+    let mut y = 0.0;
+    let s0 = r1(th).signum();
+    for _ in 0..50_000_000 {
+        let d = r1(th);
+        if d.signum() != s0 || d == 0.0 {
+            break;
+        }
+        let p = d.abs();
+        th -= s0 * p / (p * p + rho * rho) * dy;
+        y += dy;
+    }
+    (angle::wrap_2pi(th), y)
 }

@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use super::{Failure, Machine, Perturbation, Program, gauss, run, start_range};
+use super::{Failure, Machine, Perturbation, Program, Start, gauss, run, start_range};
 use crate::angle::rad;
 use crate::mechanics::PushFunction;
 use crate::part::Part;
@@ -89,11 +89,33 @@ pub fn one_trial(
             if let Ok(true_part) = Part::new(&part.name, &raw, Some(c))
                 && let Ok(pf) = PushFunction::from_part(&true_part)
             {
-                return run(&true_part, &pf, prog, m, x0, theta0, &pert, record);
+                return run(
+                    &true_part,
+                    &pf,
+                    prog,
+                    m,
+                    Start {
+                        x: x0,
+                        theta: theta0,
+                    },
+                    &pert,
+                    record,
+                );
             }
         }
     }
-    run(part, nominal, prog, m, x0, theta0, &pert, record)
+    run(
+        part,
+        nominal,
+        prog,
+        m,
+        Start {
+            x: x0,
+            theta: theta0,
+        },
+        &pert,
+        record,
+    )
 }
 
 /// Run `n` trials seeded `seed` on all cores. Memory does not grow with `n`.

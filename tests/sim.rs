@@ -1,0 +1,307 @@
+//! The simulator: saved plans succeed, physical failures are caught, the
+//! dynamics agree with the push function, cycle times add up by hand, and
+//! noise costs what the plan's margins predict.
+
+mod common;
+
+use std::path::Path;
+
+use common::*;
+use onejoc::angle::{circ_dist, deg, rad};
+use onejoc::mechanics::PushFunction;
+use onejoc::mechanics::tilt::{Stop, tilt_limit};
+use onejoc::part::{Part, load_part};
+use onejoc::plan::file::PlanFile;
+use onejoc::plan::{PlanOptions, PlanOutcome, apply, plan};
+use onejoc::sim::trials::{Noise, one_trial, trials};
+use onejoc::sim::{
+    Machine, Perturbation, Program, Start, catch_distance, catch_numeric, rho_c, run,
+};
+use proptest::prelude::*;
+
+fn saved(name: &str) -> (Part, PushFunction, PlanFile) {
+    let file = PlanFile::from_toml(&std::fs::read_to_string(format!("plans/{name}.toml")).unwrap())
+        .unwrap();
+    let part = load_part(&Path::new("plans").join(&file.part)).unwrap();
+    let pf = PushFunction::from_part(&part).unwrap();
+    (part, pf, file)
+}
+
+#[test]
+fn every_saved_plan_succeeds_in_1000_noise_free_trials() {
+    for e in std::fs::read_dir("plans").unwrap() {
+        let name = e
+            .unwrap()
+            .path()
+            .file_stem()
+            .unwrap()
+            .to_string_lossy()
+            .into_owned();
+        let (part, pf, file) = saved(&name);
+        let m = &file.options.machine;
+        let prog = Program::of_file(&part, &pf, &file, m);
+        let rep = trials(&part, &pf, &prog, m, Noise::default(), 1000, 42);
+        assert_eq!(rep.successes, 1000, "{name}: {:?}", rep.failures);
+        // One final orientation, up to the symmetry period.
+        let period = deg(pf.period());
+        let finals: Vec<f64> = rep
+            .final_deg
+            .keys()
+            .map(|k| k.parse::<f64>().unwrap().rem_euclid(period))
+            .collect();
+        assert!(
+            finals
+                .iter()
+                .all(|f| (f - finals[0]).abs() < 1e-2 || (f - finals[0]).abs() > period - 1e-2),
+            "{name}: {finals:?}"
+        );
+    }
+}
+
+#[test]
+fn too_steep_a_tilt_fails_for_starts_on_that_edge() {
+    let (part, pf, mut file) = saved("right_triangle");
+    // Stage 1 tilts CW to the right stop. There the 270° edge (the long
+    // leg) holds up to atan(40/10) = 75.96°, the hypotenuse up to
+    // atan(26.83/8.94) = 71.57°, the short leg any tilt.
+    assert_eq!(file.stages[0].tilt.as_str(), "cw");
+    file.stages[0].tilt_deg = 80.0;
+    let m = Machine::default();
+    let prog = Program::of_file(&part, &pf, &file, &m);
+    let limit = |j: usize| deg(tilt_limit(&pf, pf.stable[j].edge, Stop::Right));
+    let at = |a: f64| {
+        pf.stable
+            .iter()
+            .position(|s| circ_dist(s.angle, rad(a)) < 1e-9)
+            .unwrap()
+    };
+    assert!((limit(at(270.0)) - 75.963_756_532).abs() < 1e-6);
+    assert!((limit(at(63.434_948_823)) - 71.565_051_177).abs() < 1e-6);
+    assert!((limit(at(180.0)) - 90.0).abs() < 1e-9);
+    let mut failed = 0;
+    for k in 0..720 {
+        let theta0 = rad(k as f64 * 0.5 + 0.25);
+        let r = run(
+            &part,
+            &pf,
+            &prog,
+            &m,
+            Start {
+                x: 0.0,
+                theta: theta0,
+            },
+            &Perturbation::default(),
+            false,
+        );
+        let j = pf.push_index(theta0).unwrap();
+        if limit(j) < 80.0 {
+            assert_eq!(
+                r.failure,
+                Some(onejoc::sim::Failure::TiltTooSteep),
+                "start {}",
+                deg(theta0)
+            );
+            failed += 1;
+        } else {
+            assert_eq!(r.failure, None, "start {}", deg(theta0));
+        }
+    }
+    assert!(failed > 100 && failed < 720);
+    // At 71° every edge holds again.
+    file.stages[0].tilt_deg = 71.0;
+    let prog = Program::of_file(&part, &pf, &file, &m);
+    assert_eq!(
+        trials(&part, &pf, &prog, &m, Noise::default(), 500, 3).successes,
+        500
+    );
+}
+
+#[test]
+fn cycle_time_of_the_triangle_by_hand() {
+    let (part, pf, file) = saved("right_triangle");
+    let m = Machine::default(); // belt 20 mm/s, pushes 30°/s, tilts 6°/s
+    let prog = Program::of_file(&part, &pf, &file, &m);
+    let times = prog.step_times(&part, &m);
+    let get = |name: &str| times.iter().find(|s| s.step == name).unwrap().seconds;
+    // Pushes and releases: |alpha| / 30°/s.
+    assert!((get("stage 1: push") - file.stages[0].push_deg.abs() / 30.0).abs() < 1e-9);
+    assert!((get("stage 2: release") - file.stages[1].push_deg.abs() / 30.0).abs() < 1e-9);
+    assert!((get("stage 1: push") - 70.453070557 / 30.0).abs() < 1e-6); // 2.348 s
+    // A 45° tilt: 7.5 s up, 7.5 s down, and a slide bounded by the whole
+    // fence: L = 8 * |(60,0) - (20,10)| = 329.848 mm; during the ramp the
+    // part covers v (1 - cos 45°) / (6°/s) = 55.94 mm in 7.5 s, the rest at
+    // v sin 45° = 14.142 mm/s: 19.368 s. Total 41.868 s.
+    let l = 8.0 * (40.0f64 * 40.0 + 100.0).sqrt();
+    let ramp = 20.0 * (1.0 - rad(45.0).cos()) / rad(6.0);
+    let by_hand = 15.0 + 7.5 + (l - ramp) / (20.0 * rad(45.0).sin());
+    assert!((by_hand - 41.868).abs() < 1e-3);
+    assert!((get("stage 1: tilt") - by_hand).abs() < 1e-9);
+    assert!((get("final tilt") - by_hand).abs() < 1e-9);
+    // Catches are bounds (worst-case rho), and the total adds the steps.
+    assert!(
+        times
+            .iter()
+            .filter(|s| s.step.ends_with("catch"))
+            .all(|s| s.bound)
+    );
+    assert!(
+        times
+            .iter()
+            .filter(|s| s.step.ends_with("push"))
+            .all(|s| !s.bound)
+    );
+    let total: f64 = times.iter().map(|s| s.seconds).sum();
+    let rep = trials(&part, &pf, &prog, &m, Noise::default(), 200, 5);
+    assert!(rep.mean_time_s < total, "real runs finish within the bound");
+}
+
+#[test]
+fn push_noise_costs_what_the_narrowest_range_predicts() {
+    let (part, pf, file) = saved("right_triangle");
+    let m = Machine::default();
+    let prog = Program::of_file(&part, &pf, &file, &m);
+    let opts = PlanOptions::default();
+    let PlanOutcome::Plan(p) = plan(&pf, &opts) else {
+        panic!()
+    };
+    let n = 4000;
+    let mut last = 1.0;
+    for sd in [0.0, 1.0, 3.0, 6.0] {
+        let rep = trials(
+            &part,
+            &pf,
+            &prog,
+            &m,
+            Noise {
+                push_deg: sd,
+                ..Noise::default()
+            },
+            n,
+            11,
+        );
+        // Each stage keeps its outcome while the error stays within the
+        // smallest clearance: a lower bound on the success rate.
+        let phi = |z: f64| 0.5 * (1.0 + erf(z / 2f64.sqrt()));
+        let predicted: f64 = if sd == 0.0 {
+            1.0
+        } else {
+            p.stages
+                .iter()
+                .map(|s| 2.0 * phi(deg(s.clearance) / sd) - 1.0)
+                .product()
+        };
+        let se = (predicted * (1.0 - predicted) / n as f64).sqrt();
+        assert!(
+            rep.success_rate >= predicted - 3.0 * se - 1e-9,
+            "sd {sd}: {} < {predicted}",
+            rep.success_rate
+        );
+        assert!(
+            rep.success_rate <= last + 1e-9,
+            "sd {sd}: success must fall with noise"
+        );
+        if sd >= 3.0 {
+            assert!(rep.success_rate < 1.0, "sd {sd}: some trials fail");
+            assert!(rep.failures.contains_key("wrong_orientation"));
+        }
+        last = rep.success_rate;
+    }
+}
+
+fn erf(x: f64) -> f64 {
+    // Abramowitz and Stegun 7.1.26, |error| < 1.5e-7.
+    let t = 1.0 / (1.0 + 0.3275911 * x.abs());
+    let y = 1.0
+        - (((((1.061405429 * t - 1.453152027) * t) + 1.421413741) * t - 0.284496736) * t
+            + 0.254829592)
+            * t
+            * (-x * x).exp();
+    if x >= 0.0 { y } else { -y }
+}
+
+#[test]
+fn trials_are_deterministic_and_replayable() {
+    let (part, pf, file) = saved("octagon");
+    let m = Machine::default();
+    let prog = Program::of_file(&part, &pf, &file, &m);
+    let noise = Noise {
+        push_deg: 4.0,
+        tilt_deg: 1.0,
+        center_mm: 0.5,
+    };
+    let a = trials(&part, &pf, &prog, &m, noise, 3000, 9);
+    let b = trials(&part, &pf, &prog, &m, noise, 3000, 9);
+    assert_eq!(a, b);
+    assert!(a.successes < 3000);
+    for (mode, c) in &a.failures {
+        let r = one_trial(&part, &pf, &prog, &m, noise, c.example_seed, true);
+        assert_eq!(
+            r.failure.map(|f| f.name()),
+            Some(mode.as_str()),
+            "replay reproduces the failure"
+        );
+        assert!(!r.events.is_empty());
+    }
+}
+
+#[test]
+fn closed_form_catch_matches_the_rate_rule_on_the_shipped_parts() {
+    for name in ["right_triangle", "octagon", "l_bracket", "goldberg_quad"] {
+        let part = load_part(Path::new(&format!("parts/{name}.toml"))).unwrap();
+        let pf = PushFunction::from_part(&part).unwrap();
+        let rho = rho_c(&part);
+        for k in 0..24 {
+            let th = rad(k as f64 * 15.0 + 7.0);
+            if pf.divergent_clearance(th) < rad(2.0) {
+                continue;
+            }
+            let (j, y) = catch_distance(&pf, th, rho).unwrap();
+            let (fin, yn) = catch_numeric(&pf, th, rho, 2e-4);
+            assert!(circ_dist(fin, pf.stable[j].angle) < 1e-3, "{name} {k}");
+            assert!((y - yn).abs() <= 1e-3 * y + 1e-3, "{name} {k}: {y} vs {yn}");
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    /// The simulated catch (the rate rule, integrated step by step) ends
+    /// where the push function says, for random parts and starts.
+    #[test]
+    fn simulated_catch_ends_where_the_push_function_says(verts in star_polygon(20), pick in 0usize..20, t in 0.0f64..0.8, th in 0.0f64..std::f64::consts::TAU) {
+        let base = Part::new("r", &verts, None).unwrap();
+        let c = center_towards(&verts, [base.center.x, base.center.y], pick, t);
+        let part = Part::new("r", &verts, Some(c)).unwrap();
+        let pf = PushFunction::from_part(&part).unwrap();
+        prop_assume!(pf.divergent_clearance(th) > rad(1.0));
+        prop_assume!(pf.metastable.is_empty());
+        let (fin, _) = catch_numeric(&pf, th, rho_c(&part), 1e-3);
+        let j = pf.push_index(th).unwrap();
+        prop_assert!(circ_dist(fin, pf.stable[j].angle) < 1e-3, "{} vs {}", deg(fin), deg(pf.stable[j].angle));
+    }
+
+    /// A whole noise-free run ends in the orientation the push-function
+    /// executor predicts for that start.
+    #[test]
+    fn simulated_runs_agree_with_the_executor(verts in convex_polygon(8), pick in 0usize..8, t in 0.0f64..0.5, th in 0.0f64..std::f64::consts::TAU, x in -1.0f64..1.0) {
+        let base = Part::new("r", &verts, None).unwrap();
+        let c = center_towards(&verts, [base.center.x, base.center.y], pick, t);
+        let part = Part::new("r", &verts, Some(c)).unwrap();
+        let pf = PushFunction::from_part(&part).unwrap();
+        let opts = PlanOptions::default();
+        let PlanOutcome::Plan(p) = plan(&pf, &opts) else { return Ok(()) };
+        prop_assume!(pf.divergent_clearance(th) > rad(0.5));
+        // A long fence: this compares the dynamics, not the fence length.
+        let m = Machine { fence_length: 40.0 * part.max_radius(), ..Machine::default() };
+        let prog = Program::of_plan(&part, &pf, &p, &m);
+        let (lo, hi) = onejoc::sim::start_range(&part, &m);
+        let r = run(&part, &pf, &prog, &m, Start { x: lo + (hi - lo) * (x + 1.0) / 2.0, theta: th }, &Perturbation::default(), false);
+        prop_assert_eq!(r.failure, None);
+        let mut cls = vec![pf.class_of(pf.push_index(th).unwrap())];
+        for s in &p.stages {
+            cls = apply(&pf, &cls, s.push).unwrap().to_vec();
+        }
+        prop_assert_eq!(cls, vec![p.final_stable]);
+    }
+}
