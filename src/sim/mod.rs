@@ -724,6 +724,30 @@ impl Program {
     }
 }
 
+/// Reference catch, independent of the push function's basins: Euler steps
+/// of the rate rule `d(theta) = p / (p^2 + rho^2) dY`, turning against the
+/// sign of `r'` (the moment of the contact force), until an edge is flush
+/// (`r'` changes sign). Returns the final orientation and `Y`.
+pub fn catch_numeric(pf: &PushFunction, theta0: f64, rho: f64, dy: f64) -> (f64, f64) {
+    let r1 = |th: f64| {
+        let v = pf.hull[pf.support_vertex(th)] - pf.center;
+        v.dot(&Vector2::new(-th.sin(), th.cos()))
+    };
+    let mut th = theta0;
+    let mut y = 0.0;
+    let s0 = r1(th).signum();
+    for _ in 0..50_000_000 {
+        let d = r1(th);
+        if d.signum() != s0 || d == 0.0 {
+            break;
+        }
+        let p = d.abs();
+        th -= s0 * p / (p * p + rho * rho) * dy;
+        y += dy;
+    }
+    (angle::wrap_2pi(th), y)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -808,28 +832,4 @@ mod tests {
         let back = v * (1.0 - (wt * t).cos()) / wt;
         assert!((back - ramp / 2.0).abs() < 1e-9);
     }
-}
-
-/// Reference catch, independent of the push function's basins: Euler steps
-/// of the rate rule `d(theta) = p / (p^2 + rho^2) dY`, turning against the
-/// sign of `r'` (the moment of the contact force), until an edge is flush
-/// (`r'` changes sign). Returns the final orientation and `Y`.
-pub fn catch_numeric(pf: &PushFunction, theta0: f64, rho: f64, dy: f64) -> (f64, f64) {
-    let r1 = |th: f64| {
-        let v = pf.hull[pf.support_vertex(th)] - pf.center;
-        v.dot(&Vector2::new(-th.sin(), th.cos()))
-    };
-    let mut th = theta0;
-    let mut y = 0.0;
-    let s0 = r1(th).signum();
-    for _ in 0..50_000_000 {
-        let d = r1(th);
-        if d.signum() != s0 || d == 0.0 {
-            break;
-        }
-        let p = d.abs();
-        th -= s0 * p / (p * p + rho * rho) * dy;
-        y += dy;
-    }
-    (angle::wrap_2pi(th), y)
 }
