@@ -433,3 +433,141 @@ fn dashboard_without_a_terminal_points_to_render() {
     let out = onejoc().output().unwrap();
     assert_eq!(out.status.code(), Some(1));
 }
+
+#[test]
+fn simulate_reports_and_replays() {
+    let out = onejoc()
+        .args([
+            "simulate",
+            "parts/right_triangle.toml",
+            "--trials",
+            "500",
+            "--seed",
+            "3",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["trials"], 500);
+    assert_eq!(v["successes"], 500);
+    assert_eq!(v["success_rate"], 1.0);
+    assert!(v["failures"].as_object().unwrap().is_empty());
+    let noisy = onejoc()
+        .args([
+            "simulate",
+            "--plan",
+            "plans/octagon.toml",
+            "--trials",
+            "500",
+            "--push-noise-deg",
+            "5",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    let w: Value = serde_json::from_slice(&noisy.stdout).unwrap();
+    assert!(w["successes"].as_u64().unwrap() < 500);
+    let (mode, c) = w["failures"].as_object().unwrap().iter().next().unwrap();
+    let seed = c["example_seed"].as_u64().unwrap().to_string();
+    let replay = onejoc()
+        .args([
+            "simulate",
+            "--plan",
+            "plans/octagon.toml",
+            "--push-noise-deg",
+            "5",
+            "--replay",
+            &seed,
+        ])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&replay.stdout);
+    assert!(text.contains(&format!("failed: {mode}")), "{text}");
+    let bad = onejoc()
+        .args([
+            "simulate",
+            "parts/right_triangle.toml",
+            "--push-noise-deg=-1",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(1));
+    let none = onejoc()
+        .args(["simulate", "--preset", "half", "parts/half_turn.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(none.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&none.stderr).contains("nothing to simulate"));
+}
+
+#[test]
+fn plan_writes_a_fence_trajectory() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("t.csv");
+    let json = dir.path().join("t.json");
+    for f in [&csv, &json] {
+        let out = onejoc()
+            .args([
+                "plan",
+                "parts/right_triangle.toml",
+                "--sample-rate",
+                "100",
+                "--trajectory",
+            ])
+            .arg(f)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("t_s,fence_deg,fence_deg_per_s,step"));
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
+    let max = rows
+        .iter()
+        .map(|r| r[1].parse::<f64>().unwrap())
+        .fold(f64::MIN, f64::max);
+    let min = rows
+        .iter()
+        .map(|r| r[1].parse::<f64>().unwrap())
+        .fold(f64::MAX, f64::min);
+    // 100 Hz at 30°/s: within 0.3° of the commanded peak.
+    assert!((max - 70.453).abs() < 0.31, "reaches the first push: {max}");
+    assert!((min + 45.0).abs() < 1e-6, "tilts to -45° (CW): {min}");
+    assert!(rows.iter().any(|r| r[3] == "stage 2 push"));
+    assert!(rows.first().unwrap()[1].parse::<f64>().unwrap() == 0.0);
+    assert!(
+        rows.last().unwrap()[1].parse::<f64>().unwrap().abs() < 1e-9,
+        "ends at 0°"
+    );
+    let v: Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    assert_eq!(v["sample_rate_hz"], 100.0);
+    assert_eq!(v["samples"].as_array().unwrap().len(), rows.len());
+    // The plan output carries the cycle time.
+    let out = onejoc()
+        .args(["plan", "--json", "parts/right_triangle.toml"])
+        .output()
+        .unwrap();
+    let p: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let total = p["cycle"]["total_s"].as_f64().unwrap();
+    let sum: f64 = p["cycle"]["steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["seconds"].as_f64().unwrap())
+        .sum();
+    assert!((total - sum).abs() < 1e-6);
+    assert!((p["cycle"]["parts_per_minute"].as_f64().unwrap() - 60.0 / total).abs() < 1e-6);
+}

@@ -178,8 +178,18 @@ pub fn catch_distance(pf: &PushFunction, theta0: f64, rho: f64) -> Option<(usize
         // Passing a metastable edge (the contact normal through the center
         // at a vertex) would take forever; the machine nudges the fence
         // (Section 3.1.1), modelled as skipping the last NUDGE of the turn.
-        let lt = |p: f64| (p.abs().max(METASTABLE_NUDGE) / 2.0).tan().ln();
-        y += rv * (p1.cos() - p2.cos()).abs() + rho * rho / rv * (lt(p2) - lt(p1)).abs();
+        // The start itself is not clamped: its closeness to a divergent
+        // orientation is what makes an unknown-pose catch slow.
+        let lt = |p: f64, start: bool| {
+            let q = if start {
+                p.abs()
+            } else {
+                p.abs().max(METASTABLE_NUDGE)
+            };
+            (q / 2.0).tan().ln()
+        };
+        y += rv * (p1.cos() - p2.cos()).abs()
+            + rho * rho / rv * (lt(p2, false) - lt(p1, t == 0.0)).abs();
         t += step;
     }
     Some((j, y))
@@ -290,19 +300,27 @@ impl Program {
         plan: &crate::plan::Plan,
         m: &Machine,
     ) -> Program {
+        Program::of_stages(
+            part,
+            pf,
+            &plan.stages,
+            (plan.final_tilt, plan.final_tilt_angle),
+            pf.stable[plan.final_stable].angle,
+            m,
+        )
+    }
+
+    /// The program of planned stages and a final tilt.
+    pub fn of_stages(
+        part: &Part,
+        pf: &PushFunction,
+        stages: &[crate::plan::Stage],
+        final_tilt: (TiltDir, f64),
+        final_angle: f64,
+        m: &Machine,
+    ) -> Program {
         let v = m.belt_speed;
-        let margin = rad(m.start_margin_deg);
-        // Initial catch: the worst start at the margin from any divergent.
-        let initial = pf
-            .divergent
-            .iter()
-            .flat_map(|d| [d.angle + margin, d.angle - margin])
-            .filter_map(|t| catch_bound(pf, part, t))
-            .fold(0.0, f64::max)
-            / v
-            + m.start_height / v;
-        let stages = plan
-            .stages
+        let stages = stages
             .iter()
             .map(|s| {
                 let worst = crate::plan::members(pf, &s.before)
@@ -317,10 +335,10 @@ impl Program {
             })
             .collect();
         Program {
-            initial_budget: initial,
+            initial_budget: initial_budget(part, pf, m),
             stages,
-            final_tilt: (plan.final_tilt, plan.final_tilt_angle),
-            final_angle: pf.stable[plan.final_stable].angle,
+            final_tilt,
+            final_angle,
             period: pf.period(),
         }
     }
@@ -367,6 +385,20 @@ impl Program {
         });
         v
     }
+}
+
+/// Time budget of the initial catch: drifting down from the start height,
+/// then the worst-case catch from a start at the margin from any divergent
+/// orientation (the paper's "long enough").
+pub fn initial_budget(part: &Part, pf: &PushFunction, m: &Machine) -> f64 {
+    let margin = rad(m.start_margin_deg);
+    let worst = pf
+        .divergent
+        .iter()
+        .flat_map(|d| [d.angle + margin, d.angle - margin])
+        .filter_map(|t| catch_bound(pf, part, t))
+        .fold(0.0, f64::max);
+    (worst + m.start_height) / m.belt_speed
 }
 
 /// Time to slide `d` along a fence tilting at `wt` rad/s up to `phi` at
@@ -641,17 +673,8 @@ impl Program {
                 catch_budget: worst / v,
             });
         }
-        let margin = rad(m.start_margin_deg);
-        let initial = pf
-            .divergent
-            .iter()
-            .flat_map(|d| [d.angle + margin, d.angle - margin])
-            .filter_map(|t| catch_bound(pf, part, t))
-            .fold(0.0, f64::max)
-            / v
-            + m.start_height / v;
         Program {
-            initial_budget: initial,
+            initial_budget: initial_budget(part, pf, m),
             stages,
             final_tilt: (file.fin.tilt, rad(file.fin.tilt_deg)),
             final_angle: rad(file.fin.orientation_deg),

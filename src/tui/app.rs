@@ -245,6 +245,9 @@ pub struct App {
     pub color: bool,
     /// `r(theta)` sampled for the chart: `(degrees, r)`.
     pub radius_samples: Vec<(f64, f64)>,
+    /// Each step's time at the machine's speeds, s, and whether it is a
+    /// bound (catches, slides) rather than exact.
+    pub step_times: Vec<(f64, bool)>,
 }
 
 /// Seconds one step's motion takes when playing.
@@ -263,6 +266,7 @@ impl App {
         let steps = plan.steps();
         let mut app = App {
             radius_samples: Vec::new(),
+            step_times: Vec::new(),
             part,
             pf,
             part_path,
@@ -284,6 +288,7 @@ impl App {
             color: true,
         };
         app.radius_samples = app.sample_radius();
+        app.step_times = app.compute_step_times();
         Ok(app)
     }
 
@@ -301,9 +306,41 @@ impl App {
         Areas::new(self.size.0, self.size.1, self.error.is_some())
     }
 
+    /// Times of the dashboard's steps (a stage's catch step includes the
+    /// release and drift).
+    fn compute_step_times(&self) -> Vec<(f64, bool)> {
+        let m = &self.opts.machine;
+        let fin = self
+            .plan
+            .final_set
+            .first()
+            .map_or(0.0, |&j| self.pf.stable[j].angle);
+        let prog = crate::sim::Program::of_stages(
+            &self.part,
+            &self.pf,
+            &self.plan.stages,
+            self.plan.final_tilt,
+            fin,
+            m,
+        );
+        let t = prog.step_times(&self.part, m);
+        let at = |i: usize| t.get(i).map_or(0.0, |s| s.seconds);
+        self.steps
+            .iter()
+            .map(|st| match (st.kind, st.stage) {
+                (StepKind::InitialCatch, _) => (at(0), true),
+                (StepKind::Tilt, Some(k)) => (at(1 + 4 * k), true),
+                (StepKind::Push, Some(k)) => (at(2 + 4 * k), false),
+                (StepKind::Catch, Some(k)) => (at(3 + 4 * k) + at(4 + 4 * k), true),
+                _ => (t.last().map_or(0.0, |s| s.seconds), true),
+            })
+            .collect()
+    }
+
     fn replan(&mut self) {
         self.plan = plan_view(&self.pf, &self.opts, self.saved.as_ref().map(|s| &s.1));
         self.steps = self.plan.steps();
+        self.step_times = self.compute_step_times();
         self.step = self.step.min(self.steps.len().saturating_sub(1));
         self.phase = 1.0;
     }

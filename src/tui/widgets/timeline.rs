@@ -66,11 +66,21 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
     let rows = area.height.saturating_sub(2) as usize;
     let first = first_visible(app.step, app.steps.len(), rows);
     let mut lines: Vec<Line> = Vec::new();
+    let width = area.width.saturating_sub(2) as usize;
     for (i, st) in app.steps.iter().enumerate().skip(first).take(rows) {
         let (text, warn) = step_text(app, i, st);
         let mark = if i == app.step { "▶" } else { " " };
         let w = if warn { "!" } else { " " };
-        let line = format!("{mark}{w}{text}");
+        let time = app.step_times.get(i).map_or(String::new(), |(s, bound)| {
+            format!("{}{s:.1} s", if *bound { "≤" } else { " " })
+        });
+        let body = format!("{mark}{w}{text}");
+        let pad = width.saturating_sub(body.chars().count() + time.chars().count());
+        let line = if pad >= 1 {
+            format!("{body}{}{time}", " ".repeat(pad))
+        } else {
+            body
+        };
         let span = if i == app.step {
             Span::styled(line, theme.highlight())
         } else if warn {
@@ -86,16 +96,18 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
             theme.warn(),
         )));
     }
+    let total: f64 = app.step_times.iter().map(|t| t.0).sum();
+    let cycle = format!("cycle ≤ {total:.0} s · ");
     let title = if app.saved.is_some() {
         format!(
-            " saved plan · {} · step {}/{} ",
+            " saved plan · {} · {cycle}step {}/{} ",
             crate::plan::stages_word(app.plan.stages.len()),
             app.step + 1,
             app.steps.len()
         )
     } else {
         format!(
-            " plan · {} · step {}/{} ",
+            " plan · {} · {cycle}step {}/{} ",
             crate::plan::stages_word(app.plan.stages.len()),
             app.step + 1,
             app.steps.len()

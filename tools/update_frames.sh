@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Re-render the README's frames into assets/ and paste them into README.md
+# (between the <!-- frame: FILE --> markers). The tests check both.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release -q
+./target/release/onejoc render parts/right_triangle.toml --step 4 --size 100x32 > assets/triangle_step4_catch.txt
+./target/release/onejoc render parts/octagon.toml --step 1 --size 100x32 > assets/octagon_step1.txt
+python3 - <<'PY'
+import re
+r = open("README.md").read()
+def fill(m):
+    path, prefix = m.group(1), m.group(2)
+    body = open(path).read().rstrip("\n")
+    return f"<!-- frame: {path} -->\n```text\n{prefix}{body}\n```\n<!-- /frame -->"
+r = re.sub(r"<!-- frame: (\S+) -->\n```text\n(\$ [^\n]*\n)?.*?\n```\n<!-- /frame -->",
+           lambda m: fill(type("M", (), {"group": lambda self, i: (m.group(1), m.group(2) or "")[i - 1]})()),
+           r, flags=re.S)
+open("README.md", "w").write(r)
+PY
