@@ -204,3 +204,45 @@ fn polling_sees_saves_too() {
     std::fs::write(&r.path, shape("polled", 77)).unwrap();
     assert!(r.wait(T, |a| a.part.name == "polled"));
 }
+
+#[test]
+fn a_watched_plan_file_reloads_too() {
+    let dir = tempfile::tempdir().unwrap();
+    let part_path = dir.path().join("tri.toml");
+    std::fs::write(&part_path, TRI).unwrap();
+    let plan_path = dir.path().join("tri.plan.toml");
+    let text = std::fs::read_to_string("plans/right_triangle.toml")
+        .unwrap()
+        .replace("../parts/right_triangle.toml", "tri.toml");
+    std::fs::write(&plan_path, &text).unwrap();
+    let file = onejoc::plan::file::PlanFile::from_toml(&text).unwrap();
+    let part = load_part(&part_path).unwrap();
+    let mut app = App::new(part, Some(part_path.clone()), file.options.clone(), Some((plan_path.clone(), file))).unwrap();
+    assert!(app.plan.flagged.is_none());
+    let (tx, rx) = mpsc::channel();
+    let _w = watch_files(Some(part_path), Some(plan_path.clone()), false, tx);
+    std::thread::sleep(Duration::from_millis(50));
+    // Drop the second stage: the replayed plan now breaks at stage 1.
+    let cut = text.find("[[stages]]").unwrap();
+    let second = text[cut + 1..].find("[[stages]]").unwrap() + cut + 1;
+    let fin = text.find("[final]").unwrap();
+    let edited = format!("{}{}", &text[..second], &text[fin..]);
+    std::fs::write(&plan_path, edited).unwrap();
+    let end = Instant::now() + T;
+    while app.plan.flagged.is_none() && Instant::now() < end {
+        if let Ok(m) = rx.recv_timeout(Duration::from_millis(50)) {
+            app.update(m);
+        }
+    }
+    assert!(app.plan.flagged.is_some(), "the edited plan is replayed and flagged");
+    // A broken plan file keeps the last good plan and shows the error.
+    std::fs::write(&plan_path, "stages = [").unwrap();
+    let end = Instant::now() + T;
+    while app.error.is_none() && Instant::now() < end {
+        if let Ok(m) = rx.recv_timeout(Duration::from_millis(50)) {
+            app.update(m);
+        }
+    }
+    assert!(app.error.as_deref().unwrap().starts_with("error: "));
+    assert_eq!(app.plan.stages.len(), 1);
+}
