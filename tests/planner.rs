@@ -360,3 +360,78 @@ fn backchaining_plans_a_near_circle() {
         pf.period()
     ));
 }
+
+/// Every shortest plan under the rule, by depth-first enumeration of the
+/// representative actions (small cases only).
+fn all_shortest(pf: &PushFunction, opts: &PlanOptions, len: usize) -> Vec<Vec<f64>> {
+    fn go(pf: &PushFunction, opts: &PlanOptions, state: Vec<usize>, left: usize, path: &mut Vec<f64>, out: &mut Vec<Vec<f64>>) {
+        if left == 0 {
+            if state.len() == 1 {
+                out.push(path.clone());
+            }
+            return;
+        }
+        for (_, a) in onejoc::plan::actions(pf, &state, opts) {
+            let next = onejoc::plan::apply(pf, &state, a).unwrap().to_vec();
+            path.push(a);
+            go(pf, opts, next, left - 1, path, out);
+            path.pop();
+        }
+    }
+    let mut out = Vec::new();
+    go(pf, opts, (0..pf.classes()).collect(), len, &mut Vec::new(), &mut out);
+    out
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(30))]
+
+    #[test]
+    fn robust_plan_is_the_best_shortest_plan(verts in convex_polygon(6), pick in 0usize..6, t in 0.0f64..0.5) {
+        use onejoc::plan::robust::{plan_robust, robustness};
+        let base = Part::new("r", &verts, None).unwrap();
+        let c = center_towards(&verts, [base.center.x, base.center.y], pick, t);
+        let part = Part::new("r", &verts, Some(c)).unwrap();
+        let pf = PushFunction::from_part(&part).unwrap();
+        prop_assume!(pf.classes() <= 5);
+        let opts = PlanOptions::default();
+        let BfsResult::Found(plain) = plan_bfs(&pf, &opts) else {
+            prop_assert!(plan_robust(&pf, &opts).is_err());
+            return Ok(());
+        };
+        let n = plain.stages.len();
+        prop_assume!(n <= 3);
+        let r = plan_robust(&pf, &opts).unwrap();
+        prop_assert_eq!(r.plan.stages.len(), n);
+        let all = all_shortest(&pf, &opts, n);
+        prop_assert!(!all.is_empty());
+        if r.count_exact {
+            prop_assert!((r.shortest_plans - all.len() as f64).abs() < 0.5, "{} counted, {} enumerated", r.shortest_plans, all.len());
+        } else {
+            prop_assert!(r.shortest_plans <= all.len() as f64 + 0.5, "a lower bound: {} vs {}", r.shortest_plans, all.len());
+        }
+        // Figures rounded to 1e-9° (ties in the last bits go to the next figure).
+        let key = |x: &onejoc::plan::robust::Robustness| {
+            let r = |v: f64| (v * 1e9).round() / 1e9;
+            (r(x.range_deg), r(x.clearance_deg), r(x.tilt_deg))
+        };
+        let best = all
+            .iter()
+            .map(|pushes| {
+                let p = onejoc::plan::assemble(&pf, pushes, &opts, onejoc::plan::Planner::Bfs).unwrap();
+                key(&robustness(&pf, &p))
+            })
+            .max_by(|a, b| a.partial_cmp(b).unwrap())
+            .unwrap();
+        let got = key(&r.robustness);
+        // The brute force's lexicographic best, compared with a tolerance
+        // (its figures and the planner's differ in the last bits).
+        prop_assert!((got.0 - best.0).abs() < 1e-9 && (got.1 - best.1).abs() < 1e-9 && (got.2 - best.2).abs() < 1e-9, "robust {:?} vs brute {:?}", got, best);
+        // And never worse than the plain plan.
+        let plain_r = key(&robustness(&pf, &plain));
+        let no_worse = got.0 > plain_r.0 + 1e-9
+            || ((got.0 - plain_r.0).abs() <= 1e-9
+                && (got.1 > plain_r.1 + 1e-9 || ((got.1 - plain_r.1).abs() <= 1e-9 && got.2 >= plain_r.2 - 1e-9)));
+        prop_assert!(no_worse, "robust {:?} vs plain {:?}", got, plain_r);
+    }
+}

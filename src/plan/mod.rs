@@ -10,6 +10,7 @@ pub mod bfs;
 pub mod check;
 pub mod file;
 pub mod options;
+pub mod robust;
 pub mod set;
 
 use serde::Serialize;
@@ -36,6 +37,8 @@ pub enum Planner {
     Bfs,
     /// Goldberg's backchaining over arcs (minimum range 0).
     Backchain,
+    /// The most robust of the shortest plans under the rule.
+    Robust,
 }
 
 /// A warning on a stage or on the final tilt.

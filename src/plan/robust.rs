@@ -1,0 +1,318 @@
+//! The most robust shortest plan (issue 8): among all plans of the shortest
+//! length under the paper's rule, the one that maximizes, in this order, the
+//! narrowest equivalence range over its stages, then the smallest distance
+//! from any possible `s - alpha` to a divergent orientation, then the
+//! smallest tilt limit of the edges the part may rest on when tilted.
+//!
+//! Exact, by a bottleneck dynamic program over the breadth-first layers:
+//! every state of a shortest plan is visited at its breadth-first depth (a
+//! later visit would give a shorter plan), so each state keeps, for the
+//! paths that reach it at that depth, the Pareto frontier of their
+//! (narrowest range, smallest clearance, smallest tilt limit). A path's
+//! figures are minima over its stages and `min` is monotone, so no
+//! dominated entry can become best later; at the goal the lexicographic
+//! maximum of the frontier is the answer. The number of shortest plans is
+//! counted on the way (sums over the layers' edges, saturating).
+
+use rustc_hash::FxHashMap;
+
+use super::backchain::LowerBound;
+use super::{ClassSet, Plan, PlanOptions, PlanOutcome, Planner, Sweeper, assemble, explain_failure, members, tilt_for_push};
+use crate::angle::deg;
+use crate::mechanics::PushFunction;
+use crate::mechanics::tilt::{Stop, tilt_limit};
+
+/// A plan's robustness figures (degrees): the minima over its stages.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Robustness {
+    /// The narrowest equivalence range.
+    pub range_deg: f64,
+    /// The smallest distance from any possible `s - alpha` to a divergent
+    /// orientation.
+    pub clearance_deg: f64,
+    /// The smallest tilt limit over the edges the part may rest on at a
+    /// stage's stop (before the cap).
+    pub tilt_deg: f64,
+}
+
+impl Robustness {
+    /// The figures as `[range, clearance, tilt]`.
+    pub fn arr(self) -> [f64; 3] {
+        [self.range_deg, self.clearance_deg, self.tilt_deg]
+    }
+
+    fn of(a: [f64; 3]) -> Robustness {
+        Robustness {
+            range_deg: a[0],
+            clearance_deg: a[1],
+            tilt_deg: a[2],
+        }
+    }
+}
+
+/// The figures of any plan (minima over its stages), as the robust planner
+/// compares them.
+pub fn robustness(pf: &PushFunction, plan: &Plan) -> Robustness {
+    let mut v = [f64::INFINITY; 3];
+    for s in &plan.stages {
+        let all = members(pf, &s.before);
+        let tilt = all
+            .iter()
+            .map(|&j| deg(tilt_limit(pf, pf.stable[j].edge, s.tilt.stop())))
+            .fold(f64::INFINITY, f64::min);
+        v[0] = v[0].min(deg(s.width()));
+        v[1] = v[1].min(deg(s.clearance));
+        v[2] = v[2].min(tilt);
+    }
+    Robustness::of(v)
+}
+
+/// The result of the robust search.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobustPlan {
+    /// The plan.
+    pub plan: Plan,
+    /// Its figures.
+    pub robustness: Robustness,
+    /// How many shortest plans exist under the rule (representative
+    /// actions; saturates at 2^53): exact when `count_exact`, else a lower
+    /// bound (dominance pruning skipped some).
+    pub shortest_plans: f64,
+    /// Whether `shortest_plans` is exact.
+    pub count_exact: bool,
+}
+
+#[derive(Clone, Copy)]
+struct Entry {
+    value: [f64; 3],
+    parent: usize,
+    parent_entry: usize,
+    push: f64,
+}
+
+struct Node {
+    set: ClassSet,
+    depth: usize,
+    frontier: Vec<Entry>,
+    count: f64,
+}
+
+fn dominates(a: &[f64; 3], b: &[f64; 3]) -> bool {
+    a[0] >= b[0] && a[1] >= b[1] && a[2] >= b[2]
+}
+
+fn insert(frontier: &mut Vec<Entry>, e: Entry) {
+    if frontier.iter().any(|f| dominates(&f.value, &e.value)) {
+        return;
+    }
+    frontier.retain(|f| !dominates(&e.value, &f.value));
+    frontier.push(e);
+}
+
+/// Lexicographic order of figures, to 1e-9°: figures that differ only in
+/// rounding are ties, decided by the next figure.
+fn lex(a: &[f64; 3], b: &[f64; 3]) -> std::cmp::Ordering {
+    let r = |x: f64| (x * 1e9).round();
+    r(a[0]).total_cmp(&r(b[0])).then(r(a[1]).total_cmp(&r(b[1]))).then(r(a[2]).total_cmp(&r(b[2])))
+}
+
+/// The most robust shortest plan under the rule, or why there is none.
+pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, PlanOutcome> {
+    let q = pf.classes();
+    if q == 1 {
+        let plan = assemble(pf, &[], opts, Planner::Robust).ok_or_else(|| PlanOutcome::NotOrientable {
+            reason: explain_failure(pf, opts),
+        })?;
+        let robustness = robustness(pf, &plan);
+        return Ok(RobustPlan {
+            plan,
+            robustness,
+            shortest_plans: 1.0,
+            count_exact: true,
+        });
+    }
+    let not = || PlanOutcome::NotOrientable {
+        reason: explain_failure(pf, opts),
+    };
+    if LowerBound::new(pf, opts).is_none() {
+        return Err(not());
+    }
+    // Tilt limits per stable edge at each stop, in degrees.
+    let limits: Vec<[f64; 2]> = pf
+        .stable
+        .iter()
+        .map(|s| [deg(tilt_limit(pf, s.edge, Stop::Right)), deg(tilt_limit(pf, s.edge, Stop::Left))])
+        .collect();
+    let sweeper = Sweeper::new(pf, opts);
+    let (lo, hi) = super::allowed_range(opts);
+    let start = ClassSet::full(q);
+    let mut nodes = vec![Node {
+        set: start.clone(),
+        depth: 0,
+        frontier: vec![Entry {
+            value: [f64::INFINITY; 3],
+            parent: usize::MAX,
+            parent_entry: 0,
+            push: 0.0,
+        }],
+        count: 1.0,
+    }];
+    let mut index: FxHashMap<ClassSet, usize> = FxHashMap::default();
+    index.insert(start, 0);
+    let mut layer = vec![0usize];
+    let mut depth = 0;
+    // No pruning by dominance between sets: it made the search slower here,
+    // and without it the count of shortest plans is exact.
+    let pruned = false;
+    let mut state: Vec<usize> = Vec::with_capacity(q);
+    loop {
+        let mut next: Vec<usize> = Vec::new();
+        for &i in &layer {
+            state.clear();
+            state.extend(nodes[i].set.iter());
+            let all = members(pf, &state);
+            let tilt_r = all.iter().map(|&j| limits[j][0]).fold(f64::INFINITY, f64::min);
+            let tilt_l = all.iter().map(|&j| limits[j][1]).fold(f64::INFINITY, f64::min);
+            let mut succ: Vec<(f64, [f64; 3], ClassSet)> = Vec::new();
+            sweeper.visit(&state, |r, alpha, set| {
+                // Sets already reached as early are not on a shortest plan
+                // through this state.
+                if index.get(set).is_some_and(|&id| nodes[id].depth <= depth) {
+                    return;
+                }
+                // The nearest cut point to a midpoint is half the range away
+                // when both ends are cut points; at the ends of the allowed
+                // range look it up.
+                let clear = if r.0 > lo && r.1 < hi {
+                    0.5 * (r.1 - r.0)
+                } else {
+                    all.iter()
+                        .map(|&j| pf.divergent_clearance(pf.stable[j].angle - alpha))
+                        .fold(f64::INFINITY, f64::min)
+                };
+                let tilt = if tilt_for_push(alpha).stop() == Stop::Right { tilt_r } else { tilt_l };
+                succ.push((alpha, [deg(r.1 - r.0), deg(clear), tilt], set.clone()));
+            });
+            // Edges to the same set from this state: their count, and only
+            // their Pareto-best values matter.
+            succ.sort_by(|x, y| x.2.cmp(&y.2));
+            let mut k0 = 0;
+            while k0 < succ.len() {
+                let mut k1 = k0 + 1;
+                while k1 < succ.len() && succ[k1].2 == succ[k0].2 {
+                    k1 += 1;
+                }
+                let mut edges: Vec<Entry> = Vec::new();
+                for (alpha, e, _) in &succ[k0..k1] {
+                    insert(
+                        &mut edges,
+                        Entry {
+                            value: *e,
+                            parent: i,
+                            parent_entry: 0,
+                            push: *alpha,
+                        },
+                    );
+                }
+                let set = succ[k0].2.clone();
+                let n_edges = (k1 - k0) as f64;
+                k0 = k1;
+                let id = match index.get(&set) {
+                    Some(&id) => id,
+                    None => {
+                        let id = nodes.len();
+                        index.insert(set.clone(), id);
+                        nodes.push(Node {
+                            set,
+                            depth: depth + 1,
+                            frontier: Vec::new(),
+                            count: 0.0,
+                        });
+                        next.push(id);
+                        if nodes.len() >= opts.max_states {
+                            return Err(PlanOutcome::SearchLimit {
+                                states: nodes.len(),
+                                reason: format!(
+                                    "search limit reached after {} states without a plan; raise --max-states",
+                                    nodes.len()
+                                ),
+                            });
+                        }
+                        id
+                    }
+                };
+                let count = (nodes[id].count + n_edges * nodes[i].count).min(9_007_199_254_740_992.0);
+                nodes[id].count = count;
+                let from: Vec<[f64; 3]> = nodes[i].frontier.iter().map(|f| f.value).collect();
+                for (k, v) in from.iter().enumerate() {
+                    for e in &edges {
+                        let value = [v[0].min(e.value[0]), v[1].min(e.value[1]), v[2].min(e.value[2])];
+                        insert(
+                            &mut nodes[id].frontier,
+                            Entry {
+                                value,
+                                parent: i,
+                                parent_entry: k,
+                                push: e.push,
+                            },
+                        );
+                    }
+                }
+            }
+        }
+        depth += 1;
+        let goals: Vec<usize> = next.iter().copied().filter(|&i| nodes[i].set.len() == 1).collect();
+        if !goals.is_empty() {
+            let total: f64 = goals.iter().map(|&g| nodes[g].count).sum::<f64>().min(9_007_199_254_740_992.0);
+            let (g, k) = goals
+                .iter()
+                .flat_map(|&g| (0..nodes[g].frontier.len()).map(move |k| (g, k)))
+                .max_by(|a, b| lex(&nodes[a.0].frontier[a.1].value, &nodes[b.0].frontier[b.1].value))
+                .ok_or_else(not)?;
+            let mut pushes = Vec::new();
+            let (mut n, mut e) = (g, k);
+            while n != 0 {
+                let en = nodes[n].frontier[e];
+                pushes.push(en.push);
+                n = en.parent;
+                e = en.parent_entry;
+            }
+            pushes.reverse();
+            let value = nodes[g].frontier[k].value;
+            let plan = assemble(pf, &pushes, opts, Planner::Robust).ok_or_else(not)?;
+            return Ok(RobustPlan {
+                plan,
+                robustness: Robustness::of(value),
+                shortest_plans: total,
+                count_exact: !pruned,
+            });
+        }
+        if next.is_empty() {
+            return Err(not());
+        }
+        layer = next;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::part::Part;
+
+    #[test]
+    fn triangle_robust_plan_is_no_worse_than_the_plain_one() {
+        let part = Part::new("t", &[[0.0, 0.0], [60.0, 0.0], [0.0, 30.0]], None).unwrap();
+        let pf = PushFunction::from_part(&part).unwrap();
+        let opts = PlanOptions::default();
+        let r = plan_robust(&pf, &opts).unwrap();
+        let PlanOutcome::Plan(p) = super::super::plan(&pf, &opts) else { panic!() };
+        assert_eq!(r.plan.stages.len(), p.stages.len());
+        let plain = robustness(&pf, &p);
+        assert!(lex(&r.robustness.arr(), &plain.arr()) != std::cmp::Ordering::Less || (r.robustness.range_deg - plain.range_deg).abs() < 1e-9);
+        let again = robustness(&pf, &r.plan).arr();
+        for (a, b) in again.iter().zip(r.robustness.arr()) {
+            assert!((a - b).abs() < 1e-9);
+        }
+        assert!(r.shortest_plans >= 1.0);
+    }
+}
