@@ -18,7 +18,7 @@ fn median(v: &mut [Duration]) -> Duration {
 fn main() {
     // `cargo bench` passes `--bench`; any other argument is a filter.
     let filter: Option<String> = std::env::args().skip(1).find(|a| !a.starts_with("--"));
-    println!("stable edges | parts | median over parts | fastest | slowest | median stages");
+    println!("stable edges | parts | BFS median over parts | fastest | slowest | median stages | robust median | robust/BFS median ratio");
     for n in [8usize, 12, 16, 20, 24] {
         if filter
             .as_ref()
@@ -27,6 +27,8 @@ fn main() {
             continue;
         }
         let mut per_part = Vec::new();
+        let mut robust = Vec::new();
+        let mut ratios: Vec<f64> = Vec::new();
         let mut stages = Vec::new();
         let mut seed = 0u64;
         while per_part.len() < 15 && seed < 100_000 {
@@ -53,17 +55,32 @@ fn main() {
                     t.elapsed()
                 })
                 .collect();
-            per_part.push(median(&mut runs));
+            let bfs_t = median(&mut runs);
+            per_part.push(bfs_t);
+            let mut runs: Vec<Duration> = (0..7)
+                .map(|_| {
+                    let t = Instant::now();
+                    std::hint::black_box(onejoc::plan::robust::plan_robust(&pf, &opts).ok());
+                    t.elapsed()
+                })
+                .collect();
+            let rob_t = median(&mut runs);
+            robust.push(rob_t);
+            ratios.push(rob_t.as_secs_f64() / bfs_t.as_secs_f64());
         }
         stages.sort_unstable();
         let k = per_part.len();
         let m = median(&mut per_part);
+        let rm = median(&mut robust);
+        ratios.sort_by(f64::total_cmp);
         println!(
-            "{n:>12} | {k:>5} | {:>14.2} ms | {:>5.2} ms | {:>7.1} ms | {}",
+            "{n:>12} | {k:>5} | {:>14.2} ms | {:>5.2} ms | {:>7.1} ms | {} | {:>8.2} ms | {:.2}",
             m.as_secs_f64() * 1e3,
             per_part[0].as_secs_f64() * 1e3,
             per_part[k - 1].as_secs_f64() * 1e3,
-            stages[k / 2]
+            stages[k / 2],
+            rm.as_secs_f64() * 1e3,
+            ratios[k / 2]
         );
     }
 }

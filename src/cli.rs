@@ -60,6 +60,9 @@ pub enum Command {
         /// Sample rate of the trajectory, Hz.
         #[arg(long, value_name = "HZ", default_value_t = 50.0)]
         sample_rate: f64,
+        /// Also show the best robustness of plans up to K stages longer.
+        #[arg(long, value_name = "K")]
+        extra_stages: Option<usize>,
     },
     /// Run a plan many times from random starts in the kinematic simulator.
     Simulate {
@@ -129,9 +132,11 @@ pub enum Command {
 /// Which planner to run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum PlannerArg {
-    /// Backchaining for minimum range 0 (polynomial, same length),
-    /// breadth-first search under the rule otherwise.
+    /// Backchaining for minimum range 0 (polynomial, same length), the
+    /// most robust shortest plan under the rule otherwise.
     Auto,
+    /// The most robust of the shortest plans under the rule.
+    Robust,
     /// Breadth-first search under the paper's rule.
     Bfs,
     /// Goldberg's backchaining (minimum range 0 only).

@@ -105,6 +105,7 @@ fn run_planner(
         }
         PlannerArg::Bfs => onejoc::plan::plan(pf, opts),
         PlannerArg::Auto => onejoc::plan::plan_auto(pf, opts),
+        PlannerArg::Robust => onejoc::plan::plan_most_robust(pf, opts),
     })
 }
 
@@ -256,12 +257,23 @@ fn plan_cmd(
     out_path: Option<&Path>,
     traj: Option<&Path>,
     rate: f64,
+    extra: Option<usize>,
 ) -> Result<(), Failure> {
     let part = load_part(path)?;
     let pf = push_function(&part, path)?;
     let opts = args.options();
     let outcome = run_planner(&pf, &opts, args.planner)?;
-    let rep = report::plan_report(&part, &pf, &opts, &outcome);
+    let mut rep = report::plan_report(&part, &pf, &opts, &outcome);
+    if let Some(k) = extra {
+        rep.tradeoff = onejoc::plan::robust::tradeoff(&pf, &opts, k).map(|rows| {
+            rows.into_iter()
+                .map(|(stages, r)| report::TradeoffRow {
+                    stages,
+                    robustness: r,
+                })
+                .collect()
+        });
+    }
     if let (Some(dest), PlanOutcome::Plan(p)) = (out_path, &outcome) {
         let bytes = std::fs::read(path)
             .map_err(|e| Failure::Message(format!("{}: {e}", path.display())))?;
@@ -360,6 +372,15 @@ fn check_cmd(
                     s.push_str(&format!("no longer orients: {reason}\n"));
                 }
             }
+        }
+        if let Some([c, cp]) = rep.center_tolerance {
+            let push = rep
+                .push_tolerance_deg
+                .map_or("any".into(), |t| format!("±{t:.3}°"));
+            s.push_str(&format!(
+                "tolerances: push {push}; center of friction within {c:.3} {} (pushes alone: {cp:.3})\n",
+                part.units
+            ));
         }
         for n in &rep.notes {
             s.push_str(&format!("note: {n}\n"));
@@ -470,6 +491,7 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
             out,
             trajectory,
             sample_rate,
+            extra_stages,
         }) => plan_cmd(
             &part,
             &opts,
@@ -477,6 +499,7 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
             out.as_deref(),
             trajectory.as_deref(),
             sample_rate,
+            extra_stages,
         )
         .map(|_| ExitCode::SUCCESS),
         Some(Command::Simulate {

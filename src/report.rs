@@ -231,6 +231,8 @@ pub struct PlanOut {
     pub reason: Option<String>,
     /// Part name.
     pub part: String,
+    /// Length units.
+    pub units: String,
     /// Planner used.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub planner: Option<crate::plan::Planner>,
@@ -268,6 +270,38 @@ pub struct PlanOut {
     /// Cycle time at the machine's speeds.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub cycle: Option<CycleOut>,
+    /// The plan's figures: narrowest range, smallest clearance, smallest
+    /// tilt limit (degrees).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub robustness: Option<crate::plan::robust::Robustness>,
+    /// How many shortest plans exist (robust planner).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shortest_plans: Option<f64>,
+    /// Whether `shortest_plans` is exact (else a lower bound).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub shortest_plans_exact: Option<bool>,
+    /// The largest push error that leaves every stage's outcome unchanged, degrees.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub push_tolerance_deg: Option<f64>,
+    /// The largest radius around the nominal center of friction for which
+    /// the plan still works, in the part's units (proven for the disk).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub center_tolerance: Option<f64>,
+    /// The same for the pushes and catches alone (ignoring the tilts).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub center_tolerance_pushes: Option<f64>,
+    /// With `--extra-stages`: the best figures for each plan length.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tradeoff: Option<Vec<TradeoffRow>>,
+}
+
+/// One row of the length / robustness trade-off.
+#[derive(Debug, Serialize)]
+pub struct TradeoffRow {
+    /// Plan length.
+    pub stages: usize,
+    /// The best figures of a plan of that length.
+    pub robustness: crate::plan::robust::Robustness,
 }
 
 /// Cycle time of a plan.
@@ -317,6 +351,7 @@ pub fn plan_report(
         orientable: false,
         reason: None,
         part: part.name.clone(),
+        units: part.units.clone(),
         planner: None,
         push_range_deg: opts.push_range_deg,
         min_range_deg: opts.min_range_deg,
@@ -332,6 +367,13 @@ pub fn plan_report(
         final_warnings: vec![],
         notes: vec![],
         cycle: None,
+        robustness: None,
+        shortest_plans: None,
+        shortest_plans_exact: None,
+        push_tolerance_deg: None,
+        center_tolerance: None,
+        center_tolerance_pushes: None,
+        tradeoff: None,
     };
     match outcome {
         PlanOutcome::NotOrientable { reason } | PlanOutcome::SearchLimit { reason, .. } => {
@@ -370,6 +412,23 @@ pub fn plan_report(
             out.final_warnings = p.final_warnings.iter().map(|w| w.to_string()).collect();
             out.notes = p.notes.clone();
             out.cycle = Some(cycle(part, pf, p));
+            if !p.stages.is_empty() {
+                let r = crate::plan::robust::robustness(pf, p);
+                out.robustness = Some(crate::plan::robust::Robustness {
+                    range_deg: r9(r.range_deg),
+                    clearance_deg: r9(r.clearance_deg),
+                    tilt_deg: r9(r.tilt_deg),
+                });
+            }
+            if let Some((n, exact)) = p.shortest_plans {
+                out.shortest_plans = Some(n);
+                out.shortest_plans_exact = Some(exact);
+            }
+            let pt = crate::plan::tolerance::push_tolerance(p);
+            out.push_tolerance_deg = pt.is_finite().then(|| r9(deg(pt)));
+            out.center_tolerance = Some(r9(crate::plan::tolerance::center_tolerance(pf, p, true)));
+            out.center_tolerance_pushes =
+                Some(r9(crate::plan::tolerance::center_tolerance(pf, p, false)));
         }
     }
     out
@@ -458,6 +517,52 @@ pub fn plan_text(p: &PlanOut) -> String {
     );
     for note in &p.notes {
         let _ = writeln!(s, "note: {note}");
+    }
+    if let (Some(r), Some(n)) = (&p.robustness, p.shortest_plans) {
+        let _ = writeln!(
+            s,
+            "the most robust of {}{} shortest plans: narrowest range {:.3}°, clearance {:.3}°, tilt limit {:.2}°",
+            if p.shortest_plans_exact == Some(false) {
+                "at least "
+            } else {
+                ""
+            },
+            if n >= 9.0e15 {
+                "9e15+".to_string()
+            } else {
+                format!("{n:.0}")
+            },
+            r.range_deg,
+            r.clearance_deg,
+            r.tilt_deg
+        );
+    }
+    let push_tol = p
+        .push_tolerance_deg
+        .map_or("any".to_string(), |t| format!("±{t:.3}°"));
+    if let (Some(ct), Some(cp)) = (p.center_tolerance, p.center_tolerance_pushes) {
+        let _ = writeln!(
+            s,
+            "tolerances: push {push_tol}; center of friction within {ct:.3} {} of nominal (pushes alone: {cp:.3}; proven for the whole disk)",
+            p.units
+        );
+        if ct < cp {
+            let _ = writeln!(
+                s,
+                "note: a tilt at exactly an edge's limit limits the center tolerance; tilt less to gain margin"
+            );
+        }
+    }
+    if let Some(rows) = &p.tradeoff {
+        let _ = writeln!(s);
+        let _ = writeln!(s, "  stages   narrowest range   clearance   tilt limit");
+        for r in rows {
+            let _ = writeln!(
+                s,
+                "  {:>6}   {:>14.3}°   {:>8.3}°   {:>9.2}°",
+                r.stages, r.robustness.range_deg, r.robustness.clearance_deg, r.robustness.tilt_deg
+            );
+        }
     }
     if let Some(c) = &p.cycle {
         let _ = writeln!(s);

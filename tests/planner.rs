@@ -364,7 +364,14 @@ fn backchaining_plans_a_near_circle() {
 /// Every shortest plan under the rule, by depth-first enumeration of the
 /// representative actions (small cases only).
 fn all_shortest(pf: &PushFunction, opts: &PlanOptions, len: usize) -> Vec<Vec<f64>> {
-    fn go(pf: &PushFunction, opts: &PlanOptions, state: Vec<usize>, left: usize, path: &mut Vec<f64>, out: &mut Vec<Vec<f64>>) {
+    fn go(
+        pf: &PushFunction,
+        opts: &PlanOptions,
+        state: Vec<usize>,
+        left: usize,
+        path: &mut Vec<f64>,
+        out: &mut Vec<Vec<f64>>,
+    ) {
         if left == 0 {
             if state.len() == 1 {
                 out.push(path.clone());
@@ -379,7 +386,14 @@ fn all_shortest(pf: &PushFunction, opts: &PlanOptions, len: usize) -> Vec<Vec<f6
         }
     }
     let mut out = Vec::new();
-    go(pf, opts, (0..pf.classes()).collect(), len, &mut Vec::new(), &mut out);
+    go(
+        pf,
+        opts,
+        (0..pf.classes()).collect(),
+        len,
+        &mut Vec::new(),
+        &mut out,
+    );
     out
 }
 
@@ -433,5 +447,119 @@ proptest! {
             || ((got.0 - plain_r.0).abs() <= 1e-9
                 && (got.1 > plain_r.1 + 1e-9 || ((got.1 - plain_r.1).abs() <= 1e-9 && got.2 >= plain_r.2 - 1e-9)));
         prop_assert!(no_worse, "robust {:?} vs plain {:?}", got, plain_r);
+    }
+}
+
+/// Execute `pushes` with the push function of a part whose center moved to
+/// `c`, from every stable edge; the hull edges it can end on.
+fn final_edges_with_center(
+    part: &Part,
+    c: [f64; 2],
+    pushes: &[f64],
+) -> Option<(Vec<f64>, PushFunction)> {
+    let raw: Vec<[f64; 2]> = part.outline.iter().map(|p| [p.x, p.y]).collect();
+    let moved = Part::new("moved", &raw, Some(c)).ok()?;
+    let pf = PushFunction::from_part(&moved).ok()?;
+    let mut cur: Vec<f64> = pf.stable.iter().map(|s| s.angle).collect();
+    for &a in pushes {
+        cur = cur
+            .iter()
+            .map(|&s| pf.push_index(s - a).map(|j| pf.stable[j].angle))
+            .collect::<Option<Vec<_>>>()?;
+    }
+    Some((cur, pf))
+}
+
+#[test]
+fn center_tolerance_is_confirmed_by_the_executor() {
+    use onejoc::plan::tolerance::{center_tolerance, stability_radius};
+    let mut tight_checked = 0;
+    for name in ["right_triangle", "rectangle", "l_bracket", "goldberg_quad"] {
+        let (part, pf) = load(name);
+        let p = the_plan(&pf, &PlanOptions::default());
+        let r = center_tolerance(&pf, &p, false);
+        assert!(r > 0.0, "{name}");
+        let pushes: Vec<f64> = p.stages.iter().map(|s| s.push).collect();
+        let target = pf.stable[p.final_stable].angle;
+        let period = pf.period();
+        let same = |a: f64| {
+            let d = (a - target).rem_euclid(period);
+            d.min(period - d) < 1e-6
+        };
+        // Inside the tolerance: every sampled center ends on the plan's edge.
+        for k in 0..72 {
+            let phi = k as f64 * TAU / 72.0;
+            for f in [0.5, 0.999] {
+                let c = [
+                    part.center.x + f * r * phi.cos(),
+                    part.center.y + f * r * phi.sin(),
+                ];
+                let (fin, _) = final_edges_with_center(&part, c, &pushes).unwrap();
+                assert!(
+                    fin.iter().all(|&a| same(a)),
+                    "{name}: center {c:?} within the tolerance {r} fails"
+                );
+            }
+        }
+        // Just outside, unless stability bounds it, some center fails: the
+        // bound is tight.
+        if r < 0.99 * stability_radius(&pf) {
+            let fails = (0..720).any(|k| {
+                let phi = k as f64 * TAU / 720.0;
+                let c = [
+                    part.center.x + 1.05 * r * phi.cos(),
+                    part.center.y + 1.05 * r * phi.sin(),
+                ];
+                final_edges_with_center(&part, c, &pushes)
+                    .is_none_or(|(fin, _)| !fin.iter().all(|&a| same(a)))
+            });
+            assert!(fails, "{name}: the tolerance {r} is not tight");
+            tight_checked += 1;
+        }
+    }
+    assert!(tight_checked >= 2);
+}
+
+#[test]
+fn tradeoff_starts_at_the_robust_plan_and_buys_margin_with_stages() {
+    use onejoc::plan::robust::{plan_robust, tradeoff};
+    let (_, pf) = load("right_triangle");
+    let opts = PlanOptions::default();
+    let rows = tradeoff(&pf, &opts, 2).unwrap();
+    let r = plan_robust(&pf, &opts).unwrap();
+    assert_eq!(rows[0].0, r.plan.stages.len());
+    assert!((rows[0].1.range_deg - r.robustness.range_deg).abs() < 1e-9);
+    assert_eq!(rows.iter().map(|x| x.0).collect::<Vec<_>>(), vec![2, 3, 4]);
+    // One more stage buys a much wider narrowest range for the triangle.
+    assert!(rows[1].1.range_deg > 2.0 * rows[0].1.range_deg, "{rows:?}");
+    // And a 3-stage plan with that figure exists: the brute force agrees.
+    let best3 = all_shortest(&pf, &opts, 3)
+        .iter()
+        .filter_map(|p| onejoc::plan::assemble(&pf, p, &opts, onejoc::plan::Planner::Bfs))
+        .map(|p| onejoc::plan::robust::robustness(&pf, &p).range_deg)
+        .fold(0.0, f64::max);
+    assert!(
+        (best3 - rows[1].1.range_deg).abs() < 1e-9,
+        "{best3} vs {}",
+        rows[1].1.range_deg
+    );
+}
+
+#[test]
+fn the_default_planner_returns_the_most_robust_shortest_plan() {
+    for name in ["right_triangle", "octagon", "goldberg_quad", "l_bracket"] {
+        let (_, pf) = load(name);
+        let opts = PlanOptions::default();
+        let PlanOutcome::Plan(auto) = onejoc::plan::plan_auto(&pf, &opts) else {
+            panic!()
+        };
+        let plain = the_plan(&pf, &opts);
+        assert_eq!(auto.stages.len(), plain.stages.len(), "{name}");
+        let (a, b) = (
+            onejoc::plan::robust::robustness(&pf, &auto),
+            onejoc::plan::robust::robustness(&pf, &plain),
+        );
+        assert!(a.range_deg >= b.range_deg - 1e-9, "{name}: {a:?} vs {b:?}");
+        assert!(auto.shortest_plans.is_some());
     }
 }

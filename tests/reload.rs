@@ -217,7 +217,13 @@ fn a_watched_plan_file_reloads_too() {
     std::fs::write(&plan_path, &text).unwrap();
     let file = onejoc::plan::file::PlanFile::from_toml(&text).unwrap();
     let part = load_part(&part_path).unwrap();
-    let mut app = App::new(part, Some(part_path.clone()), file.options.clone(), Some((plan_path.clone(), file))).unwrap();
+    let mut app = App::new(
+        part,
+        Some(part_path.clone()),
+        file.options.clone(),
+        Some((plan_path.clone(), file)),
+    )
+    .unwrap();
     assert!(app.plan.flagged.is_none());
     let (tx, rx) = mpsc::channel();
     let _w = watch_files(Some(part_path), Some(plan_path.clone()), false, tx);
@@ -234,7 +240,10 @@ fn a_watched_plan_file_reloads_too() {
             app.update(m);
         }
     }
-    assert!(app.plan.flagged.is_some(), "the edited plan is replayed and flagged");
+    assert!(
+        app.plan.flagged.is_some(),
+        "the edited plan is replayed and flagged"
+    );
     // A broken plan file keeps the last good plan and shows the error.
     std::fs::write(&plan_path, "stages = [").unwrap();
     let end = Instant::now() + T;

@@ -36,6 +36,13 @@ pub struct CheckReport {
     pub notes: Vec<String>,
     /// Possible orientations after each stage, degrees (as executed now).
     pub states_deg: Vec<Vec<f64>>,
+    /// When valid: the largest push error that changes no stage's outcome, degrees.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub push_tolerance_deg: Option<f64>,
+    /// When valid: the largest center-of-friction error the plan survives
+    /// (proven for the disk), and the same for its pushes alone.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub center_tolerance: Option<[f64; 2]>,
 }
 
 fn fmt_set(v: &[f64]) -> String {
@@ -60,6 +67,8 @@ pub fn check_plan(pf: &PushFunction, plan: &PlanFile, part_sha256: &str) -> Chec
             part_changed,
             notes,
             states_deg,
+            push_tolerance_deg: None,
+            center_tolerance: None,
         };
     let classes_deg = |v: &[usize]| -> Vec<f64> {
         let mut c: Vec<usize> = v.iter().map(|&j| pf.class_of(j)).collect();
@@ -191,11 +200,34 @@ pub fn check_plan(pf: &PushFunction, plan: &PlanFile, part_sha256: &str) -> Chec
             );
         }
     }
+    // Tolerances of the plan as saved, executed on the current part.
+    let pushes: Vec<f64> = plan.stages.iter().map(|s| rad(s.push_deg)).collect();
+    let opts = super::PlanOptions {
+        push_range_deg: [-180.0, 180.0],
+        min_range_deg: 0.0,
+        ..plan.options.clone()
+    };
+    let (mut push_tol, mut center_tol) = (None, None);
+    if let Some(mut p) = super::assemble(pf, &pushes, &opts, plan.planner) {
+        for (st, saved) in p.stages.iter_mut().zip(&plan.stages) {
+            st.tilt_angle = rad(saved.tilt_deg);
+        }
+        p.final_tilt_angle = rad(plan.fin.tilt_deg);
+        let pt = super::tolerance::push_tolerance(&p);
+        push_tol = pt.is_finite().then(|| crate::angle::round_deg(deg(pt)));
+        let r = |x: f64| (x * 1e9).round() / 1e9;
+        center_tol = Some([
+            r(super::tolerance::center_tolerance(pf, &p, true)),
+            r(super::tolerance::center_tolerance(pf, &p, false)),
+        ]);
+    }
     CheckReport {
         status: CheckStatus::Valid,
         part_changed,
         notes,
         states_deg,
+        push_tolerance_deg: push_tol,
+        center_tolerance: center_tol,
     }
 }
 

@@ -12,6 +12,7 @@ pub mod file;
 pub mod options;
 pub mod robust;
 pub mod set;
+pub mod tolerance;
 
 use serde::Serialize;
 
@@ -135,9 +136,15 @@ pub struct Plan {
     pub final_warnings: Vec<Warning>,
     /// Remarks for the user (e.g. "already oriented up to symmetry").
     pub notes: Vec<String>,
+    /// From the robust planner: how many shortest plans exist, and whether
+    /// that count is exact.
+    pub shortest_plans: Option<(f64, bool)>,
 }
 
 /// What the planner found.
+// One per planning request, never stored in bulk: boxing the plan would
+// only add noise at every use.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum PlanOutcome {
     /// A shortest plan.
@@ -385,6 +392,7 @@ pub fn assemble(
         final_tilt_angle,
         final_warnings,
         notes,
+        shortest_plans: None,
     })
 }
 
@@ -419,8 +427,9 @@ pub fn plan(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
 }
 
 /// The planner for interactive use and the CLI's default: backchaining
-/// (polynomial, exact, the same shortest length) for minimum range 0, the
-/// breadth-first search under the rule otherwise.
+/// (polynomial, exact, the same shortest length) for minimum range 0; the
+/// most robust shortest plan under the rule otherwise (falling back to the
+/// breadth-first search if the robust search hits its state bound).
 pub fn plan_auto(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
     if opts.min_range_deg == 0.0 {
         return match backchain::plan_backchain(pf, opts) {
@@ -430,7 +439,20 @@ pub fn plan_auto(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
             },
         };
     }
-    plan(pf, opts)
+    plan_most_robust(pf, opts)
+}
+
+/// The most robust shortest plan as a [`PlanOutcome`].
+pub fn plan_most_robust(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
+    match robust::plan_robust(pf, opts) {
+        Ok(r) => {
+            let mut p = r.plan;
+            p.shortest_plans = Some((r.shortest_plans, r.count_exact));
+            PlanOutcome::Plan(p)
+        }
+        Err(PlanOutcome::SearchLimit { .. }) => plan(pf, opts),
+        Err(other) => other,
+    }
 }
 
 /// Why no plan exists under `opts`, and what would work instead.

@@ -17,7 +17,10 @@
 use rustc_hash::FxHashMap;
 
 use super::backchain::LowerBound;
-use super::{ClassSet, Plan, PlanOptions, PlanOutcome, Planner, Sweeper, assemble, explain_failure, members, tilt_for_push};
+use super::{
+    ClassSet, Plan, PlanOptions, PlanOutcome, Planner, Sweeper, assemble, explain_failure, members,
+    tilt_for_push,
+};
 use crate::angle::deg;
 use crate::mechanics::PushFunction;
 use crate::mechanics::tilt::{Stop, tilt_limit};
@@ -113,16 +116,22 @@ fn insert(frontier: &mut Vec<Entry>, e: Entry) {
 /// rounding are ties, decided by the next figure.
 fn lex(a: &[f64; 3], b: &[f64; 3]) -> std::cmp::Ordering {
     let r = |x: f64| (x * 1e9).round();
-    r(a[0]).total_cmp(&r(b[0])).then(r(a[1]).total_cmp(&r(b[1]))).then(r(a[2]).total_cmp(&r(b[2])))
+    r(a[0])
+        .total_cmp(&r(b[0]))
+        .then(r(a[1]).total_cmp(&r(b[1])))
+        .then(r(a[2]).total_cmp(&r(b[2])))
 }
 
 /// The most robust shortest plan under the rule, or why there is none.
+// Called once per planning request: the size of the error is irrelevant.
+#[allow(clippy::result_large_err)]
 pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, PlanOutcome> {
     let q = pf.classes();
     if q == 1 {
-        let plan = assemble(pf, &[], opts, Planner::Robust).ok_or_else(|| PlanOutcome::NotOrientable {
-            reason: explain_failure(pf, opts),
-        })?;
+        let plan =
+            assemble(pf, &[], opts, Planner::Robust).ok_or_else(|| PlanOutcome::NotOrientable {
+                reason: explain_failure(pf, opts),
+            })?;
         let robustness = robustness(pf, &plan);
         return Ok(RobustPlan {
             plan,
@@ -141,7 +150,12 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
     let limits: Vec<[f64; 2]> = pf
         .stable
         .iter()
-        .map(|s| [deg(tilt_limit(pf, s.edge, Stop::Right)), deg(tilt_limit(pf, s.edge, Stop::Left))])
+        .map(|s| {
+            [
+                deg(tilt_limit(pf, s.edge, Stop::Right)),
+                deg(tilt_limit(pf, s.edge, Stop::Left)),
+            ]
+        })
         .collect();
     let sweeper = Sweeper::new(pf, opts);
     let (lo, hi) = super::allowed_range(opts);
@@ -171,8 +185,14 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
             state.clear();
             state.extend(nodes[i].set.iter());
             let all = members(pf, &state);
-            let tilt_r = all.iter().map(|&j| limits[j][0]).fold(f64::INFINITY, f64::min);
-            let tilt_l = all.iter().map(|&j| limits[j][1]).fold(f64::INFINITY, f64::min);
+            let tilt_r = all
+                .iter()
+                .map(|&j| limits[j][0])
+                .fold(f64::INFINITY, f64::min);
+            let tilt_l = all
+                .iter()
+                .map(|&j| limits[j][1])
+                .fold(f64::INFINITY, f64::min);
             let mut succ: Vec<(f64, [f64; 3], ClassSet)> = Vec::new();
             sweeper.visit(&state, |r, alpha, set| {
                 // Sets already reached as early are not on a shortest plan
@@ -190,7 +210,11 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
                         .map(|&j| pf.divergent_clearance(pf.stable[j].angle - alpha))
                         .fold(f64::INFINITY, f64::min)
                 };
-                let tilt = if tilt_for_push(alpha).stop() == Stop::Right { tilt_r } else { tilt_l };
+                let tilt = if tilt_for_push(alpha).stop() == Stop::Right {
+                    tilt_r
+                } else {
+                    tilt_l
+                };
                 succ.push((alpha, [deg(r.1 - r.0), deg(clear), tilt], set.clone()));
             });
             // Edges to the same set from this state: their count, and only
@@ -241,12 +265,17 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
                         id
                     }
                 };
-                let count = (nodes[id].count + n_edges * nodes[i].count).min(9_007_199_254_740_992.0);
+                let count =
+                    (nodes[id].count + n_edges * nodes[i].count).min(9_007_199_254_740_992.0);
                 nodes[id].count = count;
                 let from: Vec<[f64; 3]> = nodes[i].frontier.iter().map(|f| f.value).collect();
                 for (k, v) in from.iter().enumerate() {
                     for e in &edges {
-                        let value = [v[0].min(e.value[0]), v[1].min(e.value[1]), v[2].min(e.value[2])];
+                        let value = [
+                            v[0].min(e.value[0]),
+                            v[1].min(e.value[1]),
+                            v[2].min(e.value[2]),
+                        ];
                         insert(
                             &mut nodes[id].frontier,
                             Entry {
@@ -261,13 +290,26 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
             }
         }
         depth += 1;
-        let goals: Vec<usize> = next.iter().copied().filter(|&i| nodes[i].set.len() == 1).collect();
+        let goals: Vec<usize> = next
+            .iter()
+            .copied()
+            .filter(|&i| nodes[i].set.len() == 1)
+            .collect();
         if !goals.is_empty() {
-            let total: f64 = goals.iter().map(|&g| nodes[g].count).sum::<f64>().min(9_007_199_254_740_992.0);
+            let total: f64 = goals
+                .iter()
+                .map(|&g| nodes[g].count)
+                .sum::<f64>()
+                .min(9_007_199_254_740_992.0);
             let (g, k) = goals
                 .iter()
                 .flat_map(|&g| (0..nodes[g].frontier.len()).map(move |k| (g, k)))
-                .max_by(|a, b| lex(&nodes[a.0].frontier[a.1].value, &nodes[b.0].frontier[b.1].value))
+                .max_by(|a, b| {
+                    lex(
+                        &nodes[a.0].frontier[a.1].value,
+                        &nodes[b.0].frontier[b.1].value,
+                    )
+                })
                 .ok_or_else(not)?;
             let mut pushes = Vec::new();
             let (mut n, mut e) = (g, k);
@@ -294,6 +336,97 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
     }
 }
 
+/// The trade-off between plan length and robustness: for each length from
+/// the shortest to `extra` stages more, the best figures of any plan of
+/// exactly that length (a layered dynamic program over all sets reachable
+/// in exactly `d` stages, each with the Pareto frontier of its paths).
+/// `None` when no plan exists or the layers outgrow `max_states`.
+pub fn tradeoff(
+    pf: &PushFunction,
+    opts: &PlanOptions,
+    extra: usize,
+) -> Option<Vec<(usize, Robustness)>> {
+    let q = pf.classes();
+    if q == 1 {
+        return Some(vec![(0, Robustness::of([f64::INFINITY; 3]))]);
+    }
+    LowerBound::new(pf, opts)?;
+    let limits: Vec<[f64; 2]> = pf
+        .stable
+        .iter()
+        .map(|s| {
+            [
+                deg(tilt_limit(pf, s.edge, Stop::Right)),
+                deg(tilt_limit(pf, s.edge, Stop::Left)),
+            ]
+        })
+        .collect();
+    let sweeper = Sweeper::new(pf, opts);
+    let mut layer: FxHashMap<ClassSet, Vec<[f64; 3]>> = FxHashMap::default();
+    layer.insert(ClassSet::full(q), vec![[f64::INFINITY; 3]]);
+    let mut out = Vec::new();
+    let mut shortest: Option<usize> = None;
+    let mut state = Vec::with_capacity(q);
+    for d in 1.. {
+        if shortest.is_some_and(|l| d > l + extra) || d > 4 * q + extra + 8 {
+            break;
+        }
+        let mut next: FxHashMap<ClassSet, Vec<[f64; 3]>> = FxHashMap::default();
+        for (set, vals) in &layer {
+            state.clear();
+            state.extend(set.iter());
+            let all = members(pf, &state);
+            let tilt_r = all
+                .iter()
+                .map(|&j| limits[j][0])
+                .fold(f64::INFINITY, f64::min);
+            let tilt_l = all
+                .iter()
+                .map(|&j| limits[j][1])
+                .fold(f64::INFINITY, f64::min);
+            sweeper.visit(&state, |r, alpha, nset| {
+                let clear = all
+                    .iter()
+                    .map(|&j| pf.divergent_clearance(pf.stable[j].angle - alpha))
+                    .fold(f64::INFINITY, f64::min);
+                let tilt = if tilt_for_push(alpha).stop() == Stop::Right {
+                    tilt_r
+                } else {
+                    tilt_l
+                };
+                let e = [deg(r.1 - r.0), deg(clear), tilt];
+                let slot = next.entry(nset.clone()).or_default();
+                for v in vals {
+                    let value = [v[0].min(e[0]), v[1].min(e[1]), v[2].min(e[2])];
+                    if slot.iter().any(|f| dominates(f, &value)) {
+                        continue;
+                    }
+                    slot.retain(|f| !dominates(&value, f));
+                    slot.push(value);
+                }
+            });
+        }
+        if next.len() > opts.max_states {
+            return None;
+        }
+        let best = next
+            .iter()
+            .filter(|(s, _)| s.len() == 1)
+            .flat_map(|(_, v)| v.iter().copied())
+            .max_by(lex);
+        if let Some(b) = best {
+            shortest.get_or_insert(d);
+            out.push((d, Robustness::of(b)));
+        }
+        next.retain(|s, _| s.len() > 1);
+        if next.is_empty() {
+            break;
+        }
+        layer = next;
+    }
+    shortest.map(|_| out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -305,10 +438,15 @@ mod tests {
         let pf = PushFunction::from_part(&part).unwrap();
         let opts = PlanOptions::default();
         let r = plan_robust(&pf, &opts).unwrap();
-        let PlanOutcome::Plan(p) = super::super::plan(&pf, &opts) else { panic!() };
+        let PlanOutcome::Plan(p) = super::super::plan(&pf, &opts) else {
+            panic!()
+        };
         assert_eq!(r.plan.stages.len(), p.stages.len());
         let plain = robustness(&pf, &p);
-        assert!(lex(&r.robustness.arr(), &plain.arr()) != std::cmp::Ordering::Less || (r.robustness.range_deg - plain.range_deg).abs() < 1e-9);
+        assert!(
+            lex(&r.robustness.arr(), &plain.arr()) != std::cmp::Ordering::Less
+                || (r.robustness.range_deg - plain.range_deg).abs() < 1e-9
+        );
         let again = robustness(&pf, &r.plan).arr();
         for (a, b) in again.iter().zip(r.robustness.arr()) {
             assert!((a - b).abs() < 1e-9);

@@ -248,6 +248,9 @@ pub struct App {
     /// Each step's time at the machine's speeds, s, and whether it is a
     /// bound (catches, slides) rather than exact.
     pub step_times: Vec<(f64, bool)>,
+    /// The plan's push tolerance (radians) and center tolerance (part
+    /// units), when there is a plan.
+    pub tolerances: Option<(f64, f64)>,
 }
 
 /// Seconds one step's motion takes when playing.
@@ -267,6 +270,7 @@ impl App {
         let mut app = App {
             radius_samples: Vec::new(),
             step_times: Vec::new(),
+            tolerances: None,
             part,
             pf,
             part_path,
@@ -289,6 +293,7 @@ impl App {
         };
         app.radius_samples = app.sample_radius();
         app.step_times = app.compute_step_times();
+        app.tolerances = app.compute_tolerances();
         Ok(app)
     }
 
@@ -337,10 +342,34 @@ impl App {
             .collect()
     }
 
+    fn compute_tolerances(&self) -> Option<(f64, f64)> {
+        if self.plan.failure.is_some() || self.plan.flagged.is_some() || self.plan.stages.is_empty()
+        {
+            return None;
+        }
+        let p = plan::Plan {
+            options: self.opts.clone(),
+            planner: plan::Planner::Bfs,
+            initial: self.plan.initial.clone(),
+            stages: self.plan.stages.clone(),
+            final_stable: *self.plan.final_set.first()?,
+            final_tilt: self.plan.final_tilt.0,
+            final_tilt_angle: self.plan.final_tilt.1,
+            final_warnings: vec![],
+            notes: vec![],
+            shortest_plans: None,
+        };
+        Some((
+            plan::tolerance::push_tolerance(&p),
+            plan::tolerance::center_tolerance(&self.pf, &p, true),
+        ))
+    }
+
     fn replan(&mut self) {
         self.plan = plan_view(&self.pf, &self.opts, self.saved.as_ref().map(|s| &s.1));
         self.steps = self.plan.steps();
         self.step_times = self.compute_step_times();
+        self.tolerances = self.compute_tolerances();
         self.step = self.step.min(self.steps.len().saturating_sub(1));
         self.phase = 1.0;
     }
@@ -580,6 +609,7 @@ impl App {
             final_tilt_angle: self.plan.final_tilt.1,
             final_warnings: self.plan.final_warnings.clone(),
             notes: vec![],
+            shortest_plans: None,
         };
         let rel = crate::plan::file::relative_path(std::path::Path::new("plans"), &part_path);
         let bytes = self.part_text.clone().unwrap_or_default();

@@ -46,6 +46,14 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
             lines.push(Line::from(Span::styled(format!("! {w}"), theme.warn())));
         }
     }
+    if let Some((pt, ct)) = app.tolerances {
+        lines.push(Line::from(format!(
+            "tolerance: push ±{:.2}° · center {:.2} {}",
+            deg(pt),
+            ct,
+            app.part.units
+        )));
+    }
     if let Some((k, why)) = &app.plan.flagged {
         lines.push(Line::from(Span::styled(
             format!("! saved plan breaks at stage {}: {why}", k + 1),
