@@ -18,7 +18,9 @@ fn median(v: &mut [Duration]) -> Duration {
 fn main() {
     // `cargo bench` passes `--bench`; any other argument is a filter.
     let filter: Option<String> = std::env::args().skip(1).find(|a| !a.starts_with("--"));
-    println!("stable edges | parts | BFS median over parts | fastest | slowest | median stages | robust median | robust/BFS median ratio");
+    println!(
+        "stable edges | parts | BFS median over parts | fastest | slowest | median stages | robust median | robust/BFS median ratio"
+    );
     for n in [8usize, 12, 16, 20, 24] {
         if filter
             .as_ref()

@@ -143,9 +143,26 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
     let not = || PlanOutcome::NotOrientable {
         reason: explain_failure(pf, opts),
     };
-    if LowerBound::new(pf, opts).is_none() {
+    let Some(lb) = LowerBound::new(pf, opts) else {
         return Err(not());
-    }
+    };
+    // The shortest length first (the pruned breadth-first search), so that
+    // sets that cannot reach a single orientation in the stages left (by
+    // the minimum-range-0 lower bound) are skipped: exact, and it keeps the
+    // layers small.
+    let target = match super::bfs::plan_bfs(pf, opts) {
+        super::bfs::BfsResult::Found(p) => p.stages.len(),
+        super::bfs::BfsResult::Exhausted { .. } => return Err(not()),
+        super::bfs::BfsResult::Limit { states } => {
+            return Err(PlanOutcome::SearchLimit {
+                states,
+                reason: format!(
+                    "search limit reached after {states} states without a plan; raise --max-states"
+                ),
+            });
+        }
+    };
+    let mut members_buf: Vec<usize> = Vec::with_capacity(q);
     // Tilt limits per stable edge at each stop, in degrees.
     let limits: Vec<[f64; 2]> = pf
         .stable
@@ -241,6 +258,13 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
                 let set = succ[k0].2.clone();
                 let n_edges = (k1 - k0) as f64;
                 k0 = k1;
+                if !index.contains_key(&set) {
+                    members_buf.clear();
+                    members_buf.extend(set.iter());
+                    if depth + 1 + lb.of(&members_buf) > target {
+                        continue;
+                    }
+                }
                 let id = match index.get(&set) {
                     Some(&id) => id,
                     None => {
