@@ -106,5 +106,41 @@ fn process(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, analyze, bfs, backchain, process);
+fn uncertain(c: &mut Criterion) {
+    use onejoc::part::samples::ridged_d_part;
+    let mut g = c.benchmark_group("center_radius");
+    g.sample_size(10);
+    let mut done = 0;
+    for seed in 1..400u64 {
+        let Ok(part) = Part::new(
+            "p",
+            &ridged_d_part(300, 11 + (seed % 3) as usize, seed),
+            None,
+        ) else {
+            continue;
+        };
+        let pf = PushFunction::from_part(&part).unwrap();
+        if pf.stable.len() != 12 || pf.period_k != 1 {
+            continue;
+        }
+        let largest = onejoc::plan::uncertain::largest_radius(&pf, &PlanOptions::default());
+        if largest <= 0.0 {
+            continue;
+        }
+        let opts = PlanOptions {
+            center_radius: 0.5 * largest,
+            ..PlanOptions::default()
+        };
+        g.bench_function(format!("plan_12_stable_edges_seed{seed}"), |b| {
+            b.iter(|| onejoc::plan::uncertain::plan_for_radius(black_box(&pf), &opts))
+        });
+        done += 1;
+        if done == 3 {
+            break;
+        }
+    }
+    g.finish();
+}
+
+criterion_group!(benches, analyze, bfs, backchain, process, uncertain);
 criterion_main!(benches);

@@ -35,6 +35,7 @@ fn trials_bench(c: &mut Criterion) {
         push_deg: 2.0,
         tilt_deg: 1.0,
         center_mm: 0.5,
+        ..Noise::default()
     };
     g.bench_function("100k_trials_right_triangle_with_noise", |b| {
         b.iter(|| trials(black_box(&part), &pf, &prog, &m, noise, 100_000, 7))

@@ -86,6 +86,9 @@ pub enum Command {
         /// Standard deviation of the true center of friction, per axis, mm.
         #[arg(long, value_name = "MM", default_value_t = 0.0)]
         center_noise: f64,
+        /// The true center uniformly anywhere within this radius (mm).
+        #[arg(long, value_name = "MM", default_value_t = 0.0)]
+        center_disk: f64,
         /// Replay the one trial with this seed (from a report) and print its events.
         #[arg(long, value_name = "SEED")]
         replay: Option<u64>,
@@ -190,9 +193,22 @@ pub struct PlanArgs {
     /// fixed joint.
     #[arg(long, value_name = "MM")]
     pub rolling_pivot: Option<f64>,
+    /// Plan for every center of friction within this radius of the
+    /// nominal one (default: the part file's center_uncertainty, else 0).
+    #[arg(long, value_name = "R", allow_hyphen_values = true)]
+    pub center_radius: Option<f64>,
 }
 
 impl PlanArgs {
+    /// The options for `part`: its `center_uncertainty` unless the flag
+    /// overrides it.
+    pub fn options_for(&self, part: &onejoc::part::Part) -> PlanOptions {
+        PlanOptions {
+            center_radius: self.center_radius.unwrap_or(part.center_uncertainty),
+            ..self.options()
+        }
+    }
+
     /// The planner options these flags give.
     pub fn options(&self) -> PlanOptions {
         let range = match (&self.push_range, self.preset) {
@@ -219,6 +235,7 @@ impl PlanArgs {
                 },
                 ..onejoc::sim::Machine::default()
             },
+            center_radius: self.center_radius.unwrap_or(0.0),
         }
     }
 }

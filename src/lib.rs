@@ -36,5 +36,6 @@ pub fn default_part() -> part::Part {
         ],
         center: nalgebra::Point2::new(20.0, 10.0),
         center_given: false,
+        center_uncertainty: 0.0,
     })
 }

@@ -125,6 +125,7 @@ fn simulate_cmd(
         ("--push-noise-deg", noise.push_deg),
         ("--tilt-noise-deg", noise.tilt_deg),
         ("--center-noise", noise.center_mm),
+        ("--center-disk", noise.center_disk_mm),
     ] {
         if !(x.is_finite() && x >= 0.0) {
             return Err(Failure::Message(format!("{what} must be a number >= 0")));
@@ -156,7 +157,7 @@ fn simulate_cmd(
             )
         }
         None => {
-            let opts = args.options();
+            let opts = args.options_for(&part);
             match run_planner(&pf, &opts, args.planner)? {
                 PlanOutcome::Plan(p) => (
                     Program::of_plan(&part, &pf, &p, &opts.machine),
@@ -261,7 +262,7 @@ fn plan_cmd(
 ) -> Result<(), Failure> {
     let part = load_part(path)?;
     let pf = push_function(&part, path)?;
-    let opts = args.options();
+    let opts = args.options_for(&part);
     let outcome = run_planner(&pf, &opts, args.planner)?;
     let mut rep = report::plan_report(&part, &pf, &opts, &outcome);
     if let Some(k) = extra {
@@ -418,7 +419,7 @@ fn dashboard_app(
     };
     let opts = match &saved {
         Some((_, f)) => f.options.clone(),
-        None => args.options(),
+        None => args.options_for(&part),
     };
     opts.validate()
         .map_err(|e| Failure::Message(e.to_string()))?;
@@ -510,6 +511,7 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
             push_noise_deg,
             tilt_noise_deg,
             center_noise,
+            center_disk,
             replay,
             json,
             opts,
@@ -518,6 +520,7 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
                 push_deg: push_noise_deg,
                 tilt_deg: tilt_noise_deg,
                 center_mm: center_noise,
+                center_disk_mm: center_disk,
             };
             simulate_cmd(
                 part.as_deref(),

@@ -571,3 +571,54 @@ fn plan_writes_a_fence_trajectory() {
     assert!((total - sum).abs() < 1e-6);
     assert!((p["cycle"]["parts_per_minute"].as_f64().unwrap() - 60.0 / total).abs() < 1e-6);
 }
+
+#[test]
+fn center_uncertainty_in_part_files() {
+    let out = onejoc()
+        .args(["plan", "--json", "parts/triangle_uncertain.toml"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(
+        v["center_tolerance"].as_f64().unwrap() >= 2.0,
+        "{}",
+        v["center_tolerance"]
+    );
+    assert!(
+        v["notes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|n| n.as_str().unwrap().contains("within 2"))
+    );
+    // The flag overrides the file.
+    let out = onejoc()
+        .args([
+            "plan",
+            "--json",
+            "--center-radius",
+            "0",
+            "parts/triangle_uncertain.toml",
+        ])
+        .output()
+        .unwrap();
+    let w: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(
+        w["notes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .all(|n| !n.as_str().unwrap().contains("planned for every center"))
+    );
+    bad(
+        "neg.toml",
+        "vertices = [[0, 0], [60, 0], [0, 30]]\ncenter_uncertainty = -1\n",
+        &["neg.toml:2:22", "center_uncertainty"],
+    );
+    let out = onejoc()
+        .args(["plan", "--center-radius=-1", "parts/right_triangle.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+}

@@ -563,3 +563,65 @@ fn the_default_planner_returns_the_most_robust_shortest_plan() {
         assert!(auto.shortest_plans.is_some());
     }
 }
+
+#[test]
+fn plans_for_a_center_radius_hold_for_sampled_centers_and_say_the_largest_radius() {
+    for name in ["right_triangle", "l_bracket", "goldberg_quad", "octagon"] {
+        let (part, pf) = load(name);
+        let largest = onejoc::plan::uncertain::largest_radius(&pf, &PlanOptions::default());
+        assert!(largest > 0.0, "{name}");
+        let r = 0.8 * largest;
+        let opts = PlanOptions {
+            center_radius: r,
+            ..PlanOptions::default()
+        };
+        let PlanOutcome::Plan(p) = onejoc::plan::plan_auto(&pf, &opts) else {
+            panic!("{name}")
+        };
+        let pushes: Vec<f64> = p.stages.iter().map(|s| s.push).collect();
+        let target = pf.stable[p.final_stable].angle;
+        for k in 0..48 {
+            let phi = k as f64 * TAU / 48.0;
+            for f in [0.3, 0.7, 0.999] {
+                let c = [
+                    part.center.x + f * r * phi.cos(),
+                    part.center.y + f * r * phi.sin(),
+                ];
+                let (fin, moved) = final_edges_with_center(&part, c, &pushes).unwrap();
+                assert!(
+                    fin.iter().all(|&a| circ_dist(a, target) < 1e-6),
+                    "{name}: center {c:?}"
+                );
+                // The tilts hold for that center too, on every edge the part
+                // may rest on at each stage.
+                let mut cur: Vec<f64> = moved.stable.iter().map(|s| s.angle).collect();
+                for st in &p.stages {
+                    for &a in &cur {
+                        let e = moved.stable[moved.push_index(a + 1e-9).unwrap()].edge;
+                        let lim = onejoc::mechanics::tilt_limit(&moved, e, st.tilt.stop());
+                        assert!(
+                            lim >= st.tilt_angle - 1e-9,
+                            "{name}: tilt {} over limit {}",
+                            deg(st.tilt_angle),
+                            deg(lim)
+                        );
+                    }
+                    cur = cur
+                        .iter()
+                        .map(|&s| moved.stable[moved.push_index(s - st.push).unwrap()].angle)
+                        .collect();
+                }
+            }
+        }
+    }
+    // Beyond the part's stability radius: no plan, and the largest radius that has one.
+    let (_, pf) = load("right_triangle");
+    let opts = PlanOptions {
+        center_radius: 50.0,
+        ..PlanOptions::default()
+    };
+    let PlanOutcome::NotOrientable { reason } = onejoc::plan::plan_auto(&pf, &opts) else {
+        panic!()
+    };
+    assert!(reason.contains("a plan exists up to"), "{reason}");
+}

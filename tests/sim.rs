@@ -228,6 +228,7 @@ fn trials_are_deterministic_and_replayable() {
         push_deg: 4.0,
         tilt_deg: 1.0,
         center_mm: 0.5,
+        ..Noise::default()
     };
     let a = trials(&part, &pf, &prog, &m, noise, 3000, 9);
     let b = trials(&part, &pf, &prog, &m, noise, 3000, 9);
@@ -304,4 +305,58 @@ proptest! {
         }
         prop_assert_eq!(cls, vec![p.final_stable]);
     }
+}
+
+#[test]
+fn a_plan_for_a_center_radius_survives_centers_anywhere_in_the_disk() {
+    let part = load_part(Path::new("parts/right_triangle.toml")).unwrap();
+    let pf = PushFunction::from_part(&part).unwrap();
+    let r = 3.0;
+    let opts = PlanOptions {
+        center_radius: r,
+        ..PlanOptions::default()
+    };
+    let PlanOutcome::Plan(for_r) = onejoc::plan::plan_auto(&pf, &opts) else {
+        panic!()
+    };
+    let PlanOutcome::Plan(plain) = onejoc::plan::plan_auto(&pf, &PlanOptions::default()) else {
+        panic!()
+    };
+    // The plain plan's proven tolerance is below R; the R plan's is at least R.
+    assert!(onejoc::plan::tolerance::center_tolerance(&pf, &plain, true) < r);
+    assert!(onejoc::plan::tolerance::center_tolerance(&pf, &for_r, true) >= r);
+    // A long fence, so that the big pushes land on it (a fixed pivot at the
+    // middle swings the part far); this compares orientations, not fences.
+    let m = Machine {
+        fence_length: 20.0 * part.max_radius(),
+        ..Machine::default()
+    };
+    let noise = Noise {
+        center_disk_mm: r,
+        ..Noise::default()
+    };
+    let rep = trials(
+        &part,
+        &pf,
+        &Program::of_plan(&part, &pf, &for_r, &m),
+        &m,
+        noise,
+        5000,
+        21,
+    );
+    assert_eq!(rep.successes, 5000, "{:?}", rep.failures);
+    let rep = trials(
+        &part,
+        &pf,
+        &Program::of_plan(&part, &pf, &plain, &m),
+        &m,
+        noise,
+        5000,
+        21,
+    );
+    assert!(
+        rep.successes < 5000,
+        "the plain plan fails for some centers in the disk"
+    );
+    assert!(rep.failures.contains_key("wrong_orientation"));
 }

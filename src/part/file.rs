@@ -31,6 +31,7 @@ struct PartFile {
     units: Option<Spanned<String>>,
     vertices: Spanned<Vec<Spanned<Vec<f64>>>>,
     center: Option<Spanned<Vec<f64>>>,
+    center_uncertainty: Option<Spanned<f64>>,
 }
 
 /// A part file that could not be loaded: where, what, and how to fix it.
@@ -220,6 +221,17 @@ pub fn parse_part(path: &str, text: &str, default_name: &str) -> Result<Part, Pa
             ),
         }
     })?;
+    if let Some(u) = &file.center_uncertainty {
+        let r = *u.get_ref();
+        if !(r.is_finite() && (0.0..=super::MAX_COORD).contains(&r)) {
+            return Err(err(
+                Some(u.span()),
+                format!("`center_uncertainty` must be a length >= 0, found {r}"),
+                "give the radius (in the part's units) within which the true center may lie",
+            ));
+        }
+        part.center_uncertainty = r;
+    }
     if let Some(u) = &file.units {
         let u = u.get_ref().trim();
         if u.is_empty() {
@@ -236,7 +248,7 @@ pub fn parse_part(path: &str, text: &str, default_name: &str) -> Result<Part, Pa
 
 fn toml_help(msg: &str) -> &'static str {
     if msg.contains("unknown field") {
-        "the keys of a part file are name, units, vertices and center"
+        "the keys of a part file are name, units, vertices, center and center_uncertainty"
     } else if msg.contains("missing field") {
         "add vertices = [[x, y], ...] with at least three points"
     } else if msg.contains("invalid length") || msg.contains("expected an array") {

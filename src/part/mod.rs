@@ -28,6 +28,9 @@ pub struct Part {
     pub center: Point2<f64>,
     /// Whether `center` was given explicitly rather than computed.
     pub center_given: bool,
+    /// How far the true center of friction may be from `center` (the file's
+    /// `center_uncertainty`, 0 if absent): plans must work for the whole disk.
+    pub center_uncertainty: f64,
 }
 
 impl Part {
@@ -55,6 +58,7 @@ impl Part {
             outline,
             center: c,
             center_given: center.is_some(),
+            center_uncertainty: 0.0,
         })
     }
 

@@ -13,6 +13,7 @@ pub mod options;
 pub mod robust;
 pub mod set;
 pub mod tolerance;
+pub mod uncertain;
 
 use serde::Serialize;
 
@@ -431,6 +432,9 @@ pub fn plan(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
 /// most robust shortest plan under the rule otherwise (falling back to the
 /// breadth-first search if the robust search hits its state bound).
 pub fn plan_auto(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
+    if opts.center_radius > 0.0 {
+        return uncertain::plan_for_radius(pf, opts);
+    }
     if opts.min_range_deg == 0.0 {
         return match backchain::plan_backchain(pf, opts) {
             Ok(p) => PlanOutcome::Plan(p),

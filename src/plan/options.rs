@@ -71,6 +71,10 @@ pub struct PlanOptions {
     /// simulation.
     #[serde(default)]
     pub machine: crate::sim::Machine,
+    /// The plan must work for every center of friction within this radius
+    /// of the nominal one (part units; 0: the nominal center only).
+    #[serde(default)]
+    pub center_radius: f64,
 }
 
 fn default_max_states() -> usize {
@@ -85,6 +89,7 @@ impl Default for PlanOptions {
             tilt_cap_deg: DEFAULT_TILT_CAP_DEG,
             max_states: DEFAULT_MAX_STATES,
             machine: crate::sim::Machine::default(),
+            center_radius: 0.0,
         }
     }
 }
@@ -101,6 +106,9 @@ pub enum OptionsError {
     /// The tilt cap is out of `(0, 90)`.
     #[error("tilt cap {0}° must be above 0 and below 90")]
     BadTiltCap(f64),
+    /// The center radius is negative or not a number.
+    #[error("center radius {0} must be a length >= 0")]
+    BadCenterRadius(f64),
     /// A machine speed or length is not a positive number.
     #[error(
         "belt, push and tilt speeds and the pivot radius must be positive numbers, the fence length positive (or 0 for the default)"
@@ -131,6 +139,9 @@ impl PlanOptions {
         let t = self.tilt_cap_deg;
         if !(t.is_finite() && t > 0.0 && t < 90.0) {
             return Err(OptionsError::BadTiltCap(t));
+        }
+        if !(self.center_radius.is_finite() && self.center_radius >= 0.0) {
+            return Err(OptionsError::BadCenterRadius(self.center_radius));
         }
         let mc = &self.machine;
         let positive = |x: f64| x.is_finite() && x > 0.0;

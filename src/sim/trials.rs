@@ -21,6 +21,9 @@ pub struct Noise {
     pub tilt_deg: f64,
     /// On the true center of friction, per axis, mm.
     pub center_mm: f64,
+    /// The true center of friction uniformly anywhere in a disk of this
+    /// radius around the nominal one (mm); overrides `center_mm`.
+    pub center_disk_mm: f64,
 }
 
 /// One failure mode in a report.
@@ -78,6 +81,28 @@ pub fn one_trial(
         tilt_sd: rad(noise.tilt_deg),
         seed: (g.next_f64() * (1u64 << 53) as f64) as u64,
     };
+    if noise.center_disk_mm > 0.0 {
+        let rr = noise.center_disk_mm * g.next_f64().sqrt();
+        let ph = std::f64::consts::TAU * g.next_f64();
+        let c = [part.center.x + rr * ph.cos(), part.center.y + rr * ph.sin()];
+        let raw: Vec<[f64; 2]> = part.outline.iter().map(|p| [p.x, p.y]).collect();
+        if let Ok(true_part) = Part::new(&part.name, &raw, Some(c))
+            && let Ok(pf) = PushFunction::from_part(&true_part)
+        {
+            return run(
+                &true_part,
+                &pf,
+                prog,
+                m,
+                Start {
+                    x: x0,
+                    theta: theta0,
+                },
+                &pert,
+                record,
+            );
+        }
+    }
     if noise.center_mm > 0.0 {
         // Redraw until the true center is strictly inside the hull.
         for _ in 0..100 {
