@@ -70,6 +70,19 @@ pub fn robustness(pf: &PushFunction, plan: &Plan) -> Robustness {
     Robustness::of(v)
 }
 
+/// Tilt limits (degrees) of every stable edge at the right and left stops.
+fn tilt_table(pf: &PushFunction) -> Vec<[f64; 2]> {
+    pf.stable
+        .iter()
+        .map(|s| {
+            [
+                deg(tilt_limit(pf, s.edge, Stop::Right)),
+                deg(tilt_limit(pf, s.edge, Stop::Left)),
+            ]
+        })
+        .collect()
+}
+
 /// The result of the robust search.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RobustPlan {
@@ -164,16 +177,7 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
     };
     let mut members_buf: Vec<usize> = Vec::with_capacity(q);
     // Tilt limits per stable edge at each stop, in degrees.
-    let limits: Vec<[f64; 2]> = pf
-        .stable
-        .iter()
-        .map(|s| {
-            [
-                deg(tilt_limit(pf, s.edge, Stop::Right)),
-                deg(tilt_limit(pf, s.edge, Stop::Left)),
-            ]
-        })
-        .collect();
+    let limits = tilt_table(pf);
     let sweeper = Sweeper::new(pf, opts);
     let (lo, hi) = super::allowed_range(opts);
     let start = ClassSet::full(q);
@@ -375,16 +379,7 @@ pub fn tradeoff(
         return Some(vec![(0, Robustness::of([f64::INFINITY; 3]))]);
     }
     LowerBound::new(pf, opts)?;
-    let limits: Vec<[f64; 2]> = pf
-        .stable
-        .iter()
-        .map(|s| {
-            [
-                deg(tilt_limit(pf, s.edge, Stop::Right)),
-                deg(tilt_limit(pf, s.edge, Stop::Left)),
-            ]
-        })
-        .collect();
+    let limits = tilt_table(pf);
     let sweeper = Sweeper::new(pf, opts);
     let mut layer: FxHashMap<ClassSet, Vec<[f64; 3]>> = FxHashMap::default();
     layer.insert(ClassSet::full(q), vec![[f64::INFINITY; 3]]);

@@ -81,26 +81,24 @@ pub fn one_trial(
         tilt_sd: rad(noise.tilt_deg),
         seed: (g.next_f64() * (1u64 << 53) as f64) as u64,
     };
+    let start = Start {
+        x: x0,
+        theta: theta0,
+    };
+    // The part with its true center at `c`, if that center is valid.
+    let moved = |c: [f64; 2]| {
+        let raw: Vec<[f64; 2]> = part.outline.iter().map(|p| [p.x, p.y]).collect();
+        let true_part = Part::new(&part.name, &raw, Some(c)).ok()?;
+        let pf = PushFunction::from_part(&true_part).ok()?;
+        Some((true_part, pf))
+    };
     if noise.center_disk_mm > 0.0 {
         let rr = noise.center_disk_mm * g.next_f64().sqrt();
         let ph = std::f64::consts::TAU * g.next_f64();
-        let c = [part.center.x + rr * ph.cos(), part.center.y + rr * ph.sin()];
-        let raw: Vec<[f64; 2]> = part.outline.iter().map(|p| [p.x, p.y]).collect();
-        if let Ok(true_part) = Part::new(&part.name, &raw, Some(c))
-            && let Ok(pf) = PushFunction::from_part(&true_part)
+        if let Some((tp, pf)) =
+            moved([part.center.x + rr * ph.cos(), part.center.y + rr * ph.sin()])
         {
-            return run(
-                &true_part,
-                &pf,
-                prog,
-                m,
-                Start {
-                    x: x0,
-                    theta: theta0,
-                },
-                &pert,
-                record,
-            );
+            return run(&tp, &pf, prog, m, start, &pert, record);
         }
     }
     if noise.center_mm > 0.0 {
@@ -110,37 +108,12 @@ pub fn one_trial(
                 part.center.x + noise.center_mm * gauss(&mut g),
                 part.center.y + noise.center_mm * gauss(&mut g),
             ];
-            let raw: Vec<[f64; 2]> = part.outline.iter().map(|p| [p.x, p.y]).collect();
-            if let Ok(true_part) = Part::new(&part.name, &raw, Some(c))
-                && let Ok(pf) = PushFunction::from_part(&true_part)
-            {
-                return run(
-                    &true_part,
-                    &pf,
-                    prog,
-                    m,
-                    Start {
-                        x: x0,
-                        theta: theta0,
-                    },
-                    &pert,
-                    record,
-                );
+            if let Some((tp, pf)) = moved(c) {
+                return run(&tp, &pf, prog, m, start, &pert, record);
             }
         }
     }
-    run(
-        part,
-        nominal,
-        prog,
-        m,
-        Start {
-            x: x0,
-            theta: theta0,
-        },
-        &pert,
-        record,
-    )
+    run(part, nominal, prog, m, start, &pert, record)
 }
 
 /// Run `n` trials seeded `seed` on all cores. Memory does not grow with `n`.
