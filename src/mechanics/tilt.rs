@@ -38,14 +38,6 @@ impl TiltDir {
         }
     }
 
-    /// The tilt that reaches `stop`.
-    pub fn towards(stop: Stop) -> TiltDir {
-        match stop {
-            Stop::Right => TiltDir::Cw,
-            Stop::Left => TiltDir::Ccw,
-        }
-    }
-
     /// `"cw"` or `"ccw"`.
     pub fn as_str(self) -> &'static str {
         match self {
@@ -174,14 +166,6 @@ pub fn tilt_limit_slow(pf: &PushFunction, edge: usize, stop: Stop) -> f64 {
 pub fn center_offset_from_stop(pf: &PushFunction, edge: usize, stop: Stop) -> f64 {
     let pts = fence_frame(pf, edge, stop);
     pts.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max)
-}
-
-/// Unit vector along the fence (fence at 0°) towards `stop`, in world terms.
-pub fn towards(stop: Stop) -> Vector2<f64> {
-    match stop {
-        Stop::Right => Vector2::new(1.0, 0.0),
-        Stop::Left => Vector2::new(-1.0, 0.0),
-    }
 }
 
 #[cfg(test)]

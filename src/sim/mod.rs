@@ -22,7 +22,7 @@ pub mod trials;
 
 use std::f64::consts::PI;
 
-use nalgebra::{Point2, Rotation2, Vector2};
+use nalgebra::{Rotation2, Vector2};
 use serde::{Deserialize, Serialize};
 
 use crate::angle::{self, ANGLE_TOL, deg, rad};
@@ -633,11 +633,6 @@ pub fn start_range(part: &Part, m: &Machine) -> (f64, f64) {
     let l = m.fence_len(part);
     let r = part.max_radius();
     (-l / 2.0 + r, l / 2.0 - r)
-}
-
-/// World position of a part-frame point for a pose (for drawing and export).
-pub fn world(part: &Part, center: Point2<f64>, rot: f64, p: Point2<f64>) -> Point2<f64> {
-    center + Rotation2::new(rot) * (p - part.center)
 }
 
 impl Program {

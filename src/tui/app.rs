@@ -8,13 +8,13 @@ use ratatui::crossterm::event::{KeyEvent, KeyEventKind, MouseButton, MouseEvent,
 
 use super::keys::{Action, action_for};
 use super::layout::Areas;
-use crate::angle::{deg, rad};
+use crate::angle::rad;
 use crate::mechanics::PushFunction;
 use crate::mechanics::tilt::TiltDir;
 use crate::part::{Part, parse_part};
 use crate::plan::file::PlanFile;
 use crate::plan::{
-    self, PlanOptions, PlanOutcome, Preset, Stage, Warning, build_stage, final_tilt, members,
+    self, PlanOptions, PlanOutcome, Preset, Stage, Warning, build_stage, final_tilt,
 };
 
 /// Everything that can happen.
@@ -195,7 +195,6 @@ pub fn plan_view(pf: &PushFunction, opts: &PlanOptions, saved: Option<&PlanFile>
             }
             if let Some(&f) = state.first() {
                 v.final_tilt = final_tilt(pf, f, cap);
-                let _ = members(pf, &state);
             }
         }
     }
@@ -695,10 +694,5 @@ impl App {
             .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (_, r)| {
                 (lo.min(*r), hi.max(*r))
             })
-    }
-
-    /// The push angle of a stage, degrees.
-    pub fn push_deg(stage: &Stage) -> f64 {
-        deg(stage.push)
     }
 }

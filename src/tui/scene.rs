@@ -218,7 +218,7 @@ impl Scene {
     }
 
     /// Bounding box of the scene: `(xmin, xmax, ymin, ymax)`.
-    pub fn bounds(&self, app: &App) -> (f64, f64, f64, f64) {
+    pub fn bounds(&self) -> (f64, f64, f64, f64) {
         let (mut x0, mut x1, mut y0, mut y1) = (
             f64::INFINITY,
             f64::NEG_INFINITY,
@@ -242,7 +242,6 @@ impl Scene {
             add(pose.center + Vector2::repeat(self.rmax));
             add(pose.center - Vector2::repeat(self.rmax));
         }
-        let _ = app;
         (x0, x1, y0, y1)
     }
 }

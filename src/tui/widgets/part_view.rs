@@ -18,10 +18,10 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
     let scene = Scene::of(app);
     // While playing, fit the whole step's motion so the view does not jump
     // within a step; at rest, fit what is on screen.
-    let mut b = scene.bounds(app);
+    let mut b = scene.bounds();
     if app.playing {
         for ph in [0.0, 0.25, 0.5, 0.75, 1.0] {
-            let (x0, x1, y0, y1) = Scene::at(app, app.step, ph).bounds(app);
+            let (x0, x1, y0, y1) = Scene::at(app, app.step, ph).bounds();
             b = (b.0.min(x0), b.1.max(x1), b.2.min(y0), b.3.max(y1));
         }
     }
