@@ -47,6 +47,38 @@ fn seg(t: f64, a: f64, b: f64) -> f64 {
     ((t - a) / (b - a)).clamp(0.0, 1.0)
 }
 
+/// The orientation a catch from `theta0` has reached (turning by `d` in
+/// all) when the fence has advanced the fraction `f` of the catch's whole
+/// distance: the catch dynamics of DOMAIN.md (the part turns slowly near a
+/// divergent orientation, where the moment arm is short), not a uniform
+/// interpolation. `Y(theta0 -> theta) = Y(theta0) - Y(theta)` is monotone
+/// along the path, so bisection finds it.
+fn physical_turn(app: &App, theta0: f64, d: f64, f: f64) -> f64 {
+    if f <= 0.0 {
+        return theta0;
+    }
+    if f >= 1.0 {
+        return theta0 + d;
+    }
+    let rho = crate::sim::rho_c(&app.part);
+    let y_of = |th: f64| crate::sim::catch_distance(&app.pf, th, rho).map_or(0.0, |(_, y)| y);
+    let total = y_of(theta0);
+    if total <= 0.0 {
+        return theta0 + d * f;
+    }
+    let (mut lo, mut hi) = (0.0f64, 1.0f64);
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        // Stop just short of the edge: exactly on it Y is 0 anyway.
+        if total - y_of(theta0 + d * mid.min(1.0 - 1e-9)) < f * total {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    theta0 + d * 0.5 * (lo + hi)
+}
+
 /// Fence length used for drawing: room for every orientation side by side.
 pub fn fence_len(app: &App) -> f64 {
     let r = app.part.max_radius().max(1e-9);
@@ -100,8 +132,8 @@ impl Scene {
                     let s = &pf.stable[j];
                     let theta0 = s.angle + 0.6 * angle::ccw_dist(s.angle, s.basin.1);
                     let fall = 1.0 - ease(seg(t, 0.0, 0.45));
-                    let turn = ease(seg(t, 0.45, 1.0));
-                    let theta = theta0 - angle::ccw_dist(s.angle, theta0) * turn;
+                    let turn = seg(t, 0.45, 1.0);
+                    let theta = physical_turn(app, theta0, -angle::ccw_dist(s.angle, theta0), turn);
                     let mut p = rest(
                         0.0,
                         slot(i, set.len()),
@@ -179,8 +211,8 @@ impl Scene {
                         } else {
                             angle::ccw_dist(theta0, b.angle)
                         };
-                        let turn = ease(seg(tau, 0.15, 1.0));
-                        let theta = theta0 + d * turn;
+                        let turn = seg(tau, 0.15, 1.0);
+                        let theta = physical_turn(app, theta0, d, turn);
                         let u0 = released.center.x;
                         let u1 = slot(k, s.after.len());
                         let mv = ease(tau);
