@@ -83,6 +83,56 @@ fn tilt_table(pf: &PushFunction) -> Vec<[f64; 2]> {
         .collect()
 }
 
+/// One stage's figures for a state: `[range width, clearance, tilt limit]`
+/// in degrees, for each of its equivalence ranges.
+struct Figures<'a> {
+    pf: &'a PushFunction,
+    all: &'a [usize],
+    allowed: (f64, f64),
+    tilt: [f64; 2],
+}
+
+impl<'a> Figures<'a> {
+    fn new(
+        pf: &'a PushFunction,
+        all: &'a [usize],
+        limits: &[[f64; 2]],
+        allowed: (f64, f64),
+    ) -> Figures<'a> {
+        let side = |k: usize| {
+            all.iter()
+                .map(|&j| limits[j][k])
+                .fold(f64::INFINITY, f64::min)
+        };
+        Figures {
+            pf,
+            all,
+            allowed,
+            tilt: [side(0), side(1)],
+        }
+    }
+
+    fn of(&self, r: (f64, f64), alpha: f64) -> [f64; 3] {
+        // The nearest cut point to a midpoint is half the range away when
+        // both ends are cut points; at the ends of the allowed range look
+        // it up.
+        let clear = if r.0 > self.allowed.0 && r.1 < self.allowed.1 {
+            0.5 * (r.1 - r.0)
+        } else {
+            self.all
+                .iter()
+                .map(|&j| self.pf.divergent_clearance(self.pf.stable[j].angle - alpha))
+                .fold(f64::INFINITY, f64::min)
+        };
+        let tilt = if tilt_for_push(alpha).stop() == Stop::Right {
+            self.tilt[0]
+        } else {
+            self.tilt[1]
+        };
+        [deg(r.1 - r.0), deg(clear), tilt]
+    }
+}
+
 /// The result of the robust search.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RobustPlan {
@@ -179,7 +229,7 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
     // Tilt limits per stable edge at each stop, in degrees.
     let limits = tilt_table(pf);
     let sweeper = Sweeper::new(pf, opts);
-    let (lo, hi) = super::allowed_range(opts);
+    let allowed = super::allowed_range(opts);
     let start = ClassSet::full(q);
     let mut nodes = vec![Node {
         set: start.clone(),
@@ -206,14 +256,7 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
             state.clear();
             state.extend(nodes[i].set.iter());
             let all = members(pf, &state);
-            let tilt_r = all
-                .iter()
-                .map(|&j| limits[j][0])
-                .fold(f64::INFINITY, f64::min);
-            let tilt_l = all
-                .iter()
-                .map(|&j| limits[j][1])
-                .fold(f64::INFINITY, f64::min);
+            let figures = Figures::new(pf, &all, &limits, allowed);
             let mut succ: Vec<(f64, [f64; 3], ClassSet)> = Vec::new();
             sweeper.visit(&state, |r, alpha, set| {
                 // Sets already reached as early are not on a shortest plan
@@ -221,22 +264,8 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
                 if index.get(set).is_some_and(|&id| nodes[id].depth <= depth) {
                     return;
                 }
-                // The nearest cut point to a midpoint is half the range away
-                // when both ends are cut points; at the ends of the allowed
-                // range look it up.
-                let clear = if r.0 > lo && r.1 < hi {
-                    0.5 * (r.1 - r.0)
-                } else {
-                    all.iter()
-                        .map(|&j| pf.divergent_clearance(pf.stable[j].angle - alpha))
-                        .fold(f64::INFINITY, f64::min)
-                };
-                let tilt = if tilt_for_push(alpha).stop() == Stop::Right {
-                    tilt_r
-                } else {
-                    tilt_l
-                };
-                succ.push((alpha, [deg(r.1 - r.0), deg(clear), tilt], set.clone()));
+                let e = figures.of(r, alpha);
+                succ.push((alpha, e, set.clone()));
             });
             // Edges to the same set from this state: their count, and only
             // their Pareto-best values matter.
@@ -381,6 +410,7 @@ pub fn tradeoff(
     LowerBound::new(pf, opts)?;
     let limits = tilt_table(pf);
     let sweeper = Sweeper::new(pf, opts);
+    let allowed = super::allowed_range(opts);
     let mut layer: FxHashMap<ClassSet, Vec<[f64; 3]>> = FxHashMap::default();
     layer.insert(ClassSet::full(q), vec![[f64::INFINITY; 3]]);
     let mut out = Vec::new();
@@ -395,25 +425,9 @@ pub fn tradeoff(
             state.clear();
             state.extend(set.iter());
             let all = members(pf, &state);
-            let tilt_r = all
-                .iter()
-                .map(|&j| limits[j][0])
-                .fold(f64::INFINITY, f64::min);
-            let tilt_l = all
-                .iter()
-                .map(|&j| limits[j][1])
-                .fold(f64::INFINITY, f64::min);
+            let figures = Figures::new(pf, &all, &limits, allowed);
             sweeper.visit(&state, |r, alpha, nset| {
-                let clear = all
-                    .iter()
-                    .map(|&j| pf.divergent_clearance(pf.stable[j].angle - alpha))
-                    .fold(f64::INFINITY, f64::min);
-                let tilt = if tilt_for_push(alpha).stop() == Stop::Right {
-                    tilt_r
-                } else {
-                    tilt_l
-                };
-                let e = [deg(r.1 - r.0), deg(clear), tilt];
+                let e = figures.of(r, alpha);
                 let slot = next.entry(nset.clone()).or_default();
                 for v in vals {
                     let value = [v[0].min(e[0]), v[1].min(e[1]), v[2].min(e[2])];
