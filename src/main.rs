@@ -137,7 +137,7 @@ fn simulate_cmd(
     };
     let part_path: PathBuf = match (part_arg, &saved, plan_arg) {
         (Some(p), _, _) => p.to_path_buf(),
-        (None, Some(f), Some(pp)) => pp.parent().unwrap_or(Path::new(".")).join(&f.part),
+        (None, Some(f), Some(pp)) => onejoc::plan::file::part_path_of(pp, &f.part),
         _ => {
             return Err(Failure::Message(
                 "simulate needs a PART (or --plan PLAN)".into(),
@@ -342,10 +342,7 @@ fn check_cmd(
     let plan = load_plan(plan_path)?;
     let part_path = match part_override {
         Some(p) => p.to_path_buf(),
-        None => plan_path
-            .parent()
-            .unwrap_or(Path::new("."))
-            .join(&plan.part),
+        None => onejoc::plan::file::part_path_of(plan_path, &plan.part),
     };
     let part = load_part(&part_path)?;
     let bytes = std::fs::read(&part_path)
@@ -407,7 +404,7 @@ fn dashboard_app(
     };
     let part_path: Option<PathBuf> = match (part_arg, &saved) {
         (Some(p), _) => Some(p.to_path_buf()),
-        (None, Some((pp, f))) => Some(pp.parent().unwrap_or(Path::new(".")).join(&f.part)),
+        (None, Some((pp, f))) => Some(onejoc::plan::file::part_path_of(pp, &f.part)),
         (None, None) => None,
     };
     let (part, text) = match &part_path {

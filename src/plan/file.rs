@@ -129,27 +129,38 @@ impl PlanFile {
     }
 }
 
+/// `.` and `..` resolved lexically (`plans/../parts/x.toml` is
+/// `parts/x.toml`); a leading `..` of a relative path stays.
+pub fn normalize(p: &Path) -> PathBuf {
+    let mut out = PathBuf::new();
+    for c in p.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir => {
+                if !out.pop() {
+                    out.push("..");
+                }
+            }
+            other => out.push(other.as_os_str()),
+        }
+    }
+    out
+}
+
+/// The part file a plan file names: its `part`, relative to the plan's folder.
+pub fn part_path_of(plan_path: &Path, part: &str) -> PathBuf {
+    normalize(&plan_path.parent().unwrap_or(Path::new(".")).join(part))
+}
+
 /// `to` relative to the folder `from_dir` (both made absolute against the
 /// current directory first), e.g. `../parts/x.toml`.
 pub fn relative_path(from_dir: &Path, to: &Path) -> PathBuf {
     let abs = |p: &Path| -> PathBuf {
-        let p = if p.is_absolute() {
-            p.to_path_buf()
+        if p.is_absolute() {
+            normalize(p)
         } else {
-            std::env::current_dir().unwrap_or_default().join(p)
-        };
-        // Normalize `.` and `..` lexically.
-        let mut out = PathBuf::new();
-        for c in p.components() {
-            match c {
-                Component::CurDir => {}
-                Component::ParentDir => {
-                    out.pop();
-                }
-                other => out.push(other.as_os_str()),
-            }
+            normalize(&std::env::current_dir().unwrap_or_default().join(p))
         }
-        out
     };
     let (f, t) = (abs(from_dir), abs(to));
     let fc: Vec<_> = f.components().collect();
