@@ -117,6 +117,23 @@ pub enum Command {
         #[command(flatten)]
         opts: PlanArgs,
     },
+    /// Write pictures for reports: the part, radius and push functions, the
+    /// compact diagram and the plan storyboard (SVG).
+    Export {
+        /// Part file (TOML); optional with --plan.
+        part: Option<PathBuf>,
+        /// Draw this saved plan's storyboard instead of planning.
+        #[arg(long, value_name = "PLAN")]
+        plan: Option<PathBuf>,
+        /// Folder to write the pictures to.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Picture format (only svg so far).
+        #[arg(long, default_value = "svg")]
+        format: String,
+        #[command(flatten)]
+        opts: PlanArgs,
+    },
     /// Re-execute a saved plan against the current part file.
     ///
     /// Exit status 0: still valid; 3: no longer orients the part; 1: bad input.

@@ -5,6 +5,7 @@
 //! [`mechanics::PushFunction`] -> plan -> frame.
 
 pub mod angle;
+pub mod export;
 pub mod mechanics;
 pub mod part;
 pub mod plan;

@@ -215,6 +215,63 @@ fn simulate_cmd(
     out(&s)
 }
 
+fn export_cmd(
+    part_arg: Option<&Path>,
+    plan_arg: Option<&Path>,
+    dir: &Path,
+    format: &str,
+    args: &PlanArgs,
+) -> Result<(), Failure> {
+    if format != "svg" {
+        return Err(Failure::Message(format!(
+            "format {format:?} is not supported: use --format svg"
+        )));
+    }
+    let saved = match plan_arg {
+        Some(p) => Some(load_plan(p)?),
+        None => None,
+    };
+    let part_path: PathBuf = match (part_arg, &saved, plan_arg) {
+        (Some(p), _, _) => p.to_path_buf(),
+        (None, Some(f), Some(pp)) => onejoc::plan::file::part_path_of(pp, &f.part),
+        _ => {
+            return Err(Failure::Message(
+                "export needs a PART (or --plan PLAN)".into(),
+            ));
+        }
+    };
+    let part = load_part(&part_path)?;
+    let pf = push_function(&part, &part_path)?;
+    let plan = match &saved {
+        Some(f) => {
+            let pushes: Vec<f64> = f.stages.iter().map(|s| s.push_deg.to_radians()).collect();
+            let loose = PlanOptions {
+                push_range_deg: [-180.0, 180.0],
+                min_range_deg: 0.0,
+                ..f.options.clone()
+            };
+            onejoc::plan::assemble(&pf, &pushes, &loose, f.planner)
+        }
+        None => match run_planner(&pf, &args.options_for(&part), args.planner)? {
+            PlanOutcome::Plan(p) => Some(p),
+            _ => None,
+        },
+    };
+    std::fs::create_dir_all(dir)
+        .map_err(|e| Failure::Message(format!("{}: {e}", dir.display())))?;
+    let mut written = String::new();
+    for (name, svg) in onejoc::export::pictures(&part, &pf, plan.as_ref()) {
+        let path = dir.join(&name);
+        std::fs::write(&path, svg)
+            .map_err(|e| Failure::Message(format!("{}: {e}", path.display())))?;
+        written.push_str(&format!("wrote {}\n", path.display()));
+    }
+    if plan.is_none() {
+        written.push_str("no plan: the storyboard is left out\n");
+    }
+    out(&written)
+}
+
 fn write_trajectory(
     part: &onejoc::part::Part,
     pf: &PushFunction,
@@ -532,6 +589,14 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
             .map(|_| ExitCode::SUCCESS)
         }
         Some(Command::Check { plan, part, json }) => check_cmd(&plan, part.as_deref(), json),
+        Some(Command::Export {
+            part,
+            plan,
+            out,
+            format,
+            opts,
+        }) => export_cmd(part.as_deref(), plan.as_deref(), &out, &format, &opts)
+            .map(|_| ExitCode::SUCCESS),
         Some(Command::Render {
             part,
             step,

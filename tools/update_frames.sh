@@ -18,3 +18,4 @@ r = re.sub(r"<!-- frame: (\S+) -->\n```text\n(\$ [^\n]*\n)?.*?\n```\n<!-- /frame
            r, flags=re.S)
 open("README.md", "w").write(r)
 PY
+./target/release/onejoc export parts/right_triangle.toml --out assets/triangle > /dev/null

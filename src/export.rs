@@ -1,0 +1,460 @@
+//! Pictures for reports (issue 9, the export half): the part, the radius
+//! function, the push function, the compact diagram and a plan storyboard
+//! in the spirit of the paper's Figure 14, as SVG files.
+//!
+//! The SVG is written directly: a handful of lines, polylines and text
+//! elements, deterministic (tests compare the files byte for byte), with no
+//! plotting dependency.
+
+use std::fmt::Write;
+
+use nalgebra::{Point2, Rotation2, Vector2};
+
+use crate::angle::{deg360, out_deg};
+use crate::mechanics::PushFunction;
+use crate::part::Part;
+use crate::plan::Plan;
+
+const PALETTE: [&str; 8] = [
+    "#0b7fab", "#c2185b", "#b8860b", "#2e7d32", "#5e35b1", "#d84315", "#00838f", "#6d4c41",
+];
+
+fn color(c: usize) -> &'static str {
+    PALETTE[c % PALETTE.len()]
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn header(w: f64, h: f64, title: &str) -> String {
+    format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" viewBox=\"0 0 {w} {h}\" font-family=\"sans-serif\" font-size=\"12\">\n<title>{}</title>\n<rect width=\"{w}\" height=\"{h}\" fill=\"white\"/>\n",
+        esc(title)
+    )
+}
+
+fn label(label_index: usize) -> String {
+    crate::tui::theme::label(label_index)
+}
+
+/// Where a chart goes: bottom-left corner `(x0, y0)`, width and height.
+#[derive(Clone, Copy)]
+struct Frame {
+    x0: f64,
+    y0: f64,
+    w: f64,
+    h: f64,
+}
+
+/// A chart frame's axes, with x ticks every 45° over `[0, 360]` and y
+/// ticks at `ylo`, `yhi`.
+fn axes(s: &mut String, f: &Frame, ylabel: &str, ylo: f64, yhi: f64) {
+    let Frame { x0, y0, w, h } = *f;
+    let _ = writeln!(
+        s,
+        "<g stroke=\"#444\" fill=\"none\"><line x1=\"{x0}\" y1=\"{y0}\" x2=\"{}\" y2=\"{y0}\"/><line x1=\"{x0}\" y1=\"{y0}\" x2=\"{x0}\" y2=\"{}\"/></g>",
+        x0 + w,
+        y0 - h
+    );
+    for k in 0..=8 {
+        let x = x0 + w * k as f64 / 8.0;
+        let _ = writeln!(
+            s,
+            "<line x1=\"{x:.1}\" y1=\"{y0}\" x2=\"{x:.1}\" y2=\"{}\" stroke=\"#444\"/><text x=\"{x:.1}\" y=\"{}\" text-anchor=\"middle\">{}°</text>",
+            y0 + 4.0,
+            y0 + 16.0,
+            k * 45
+        );
+    }
+    let _ = writeln!(
+        s,
+        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">θ (orientation, degrees)</text>",
+        x0 + w / 2.0,
+        y0 + 32.0
+    );
+    let _ = writeln!(
+        s,
+        "<text x=\"{}\" y=\"{}\" text-anchor=\"end\">{ylo:.1}</text><text x=\"{}\" y=\"{}\" text-anchor=\"end\">{yhi:.1}</text>",
+        x0 - 4.0,
+        y0,
+        x0 - 4.0,
+        y0 - h + 4.0
+    );
+    let _ = writeln!(
+        s,
+        "<text x=\"{}\" y=\"{}\" transform=\"rotate(-90 {} {})\" text-anchor=\"middle\">{}</text>",
+        x0 - 34.0,
+        y0 - h / 2.0,
+        x0 - 34.0,
+        y0 - h / 2.0,
+        esc(ylabel)
+    );
+}
+
+/// The part: outline, hull, center of friction, stable edges (with their
+/// orientations) and the feet of the center on them.
+pub fn part_svg(part: &Part, pf: &PushFunction) -> String {
+    let (w, h) = (640.0, 420.0);
+    let pts: Vec<Point2<f64>> = part.outline.clone();
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for p in &pts {
+        x0 = x0.min(p.x);
+        x1 = x1.max(p.x);
+        y0 = y0.min(p.y);
+        y1 = y1.max(p.y);
+    }
+    let scale = (440.0 / (x1 - x0).max(1e-9)).min(300.0 / (y1 - y0).max(1e-9));
+    let ox = (w - (x1 - x0) * scale) / 2.0;
+    let oy = 40.0 + (300.0 - (y1 - y0) * scale) / 2.0;
+    let map = |p: Point2<f64>| (ox + (p.x - x0) * scale, oy + (y1 - p.y) * scale);
+    let mut s = header(
+        w,
+        h,
+        &format!("{}: part, hull, center, stable edges", part.name),
+    );
+    let _ = writeln!(
+        s,
+        "<text x=\"10\" y=\"20\" font-size=\"15\">{} — hull dashed, center +, stable edges colored</text>",
+        esc(&part.name)
+    );
+    let poly = |v: &[Point2<f64>]| {
+        v.iter()
+            .map(|p| {
+                let (x, y) = map(*p);
+                format!("{x:.2},{y:.2}")
+            })
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    let _ = writeln!(
+        s,
+        "<polygon points=\"{}\" fill=\"#eef3f7\" stroke=\"#222\" stroke-width=\"1.5\"/>",
+        poly(&pts)
+    );
+    let _ = writeln!(
+        s,
+        "<polygon points=\"{}\" fill=\"none\" stroke=\"#777\" stroke-dasharray=\"5 4\"/>",
+        poly(&pf.hull)
+    );
+    let m = pf.hull.len();
+    for (j, st) in pf.stable.iter().enumerate() {
+        let (a, b) = (pf.hull[st.edge], pf.hull[(st.edge + 1) % m]);
+        let (ax, ay) = map(a);
+        let (bx, by) = map(b);
+        let c = color(pf.class_of(j));
+        let _ = writeln!(
+            s,
+            "<line x1=\"{ax:.2}\" y1=\"{ay:.2}\" x2=\"{bx:.2}\" y2=\"{by:.2}\" stroke=\"{c}\" stroke-width=\"4\" opacity=\"0.8\"/>"
+        );
+        let foot = a + (b - a) * st.foot;
+        let (fx, fy) = map(foot);
+        let n = Vector2::new(st.angle.cos(), st.angle.sin());
+        let (tx, ty) = map(foot + n * (14.0 / scale));
+        let _ = writeln!(
+            s,
+            "<circle cx=\"{fx:.2}\" cy=\"{fy:.2}\" r=\"3\" fill=\"{c}\"/><text x=\"{tx:.2}\" y=\"{ty:.2}\" fill=\"{c}\" text-anchor=\"middle\">{} {:.1}°</text>",
+            label(pf.class_of(j)),
+            deg360(st.angle)
+        );
+    }
+    let (cx, cy) = map(part.center);
+    let _ = writeln!(
+        s,
+        "<path d=\"M{} {cy:.2}h12M{cx:.2} {}v12\" stroke=\"black\" stroke-width=\"2\"/>",
+        cx - 6.0,
+        cy - 6.0
+    );
+    let _ = writeln!(
+        s,
+        "<text x=\"10\" y=\"{}\">center ({:.2}, {:.2}) {} · {} stable edges · period {:.1}° · units {}</text>",
+        h - 12.0,
+        part.center.x,
+        part.center.y,
+        if part.center_given {
+            "given"
+        } else {
+            "area centroid"
+        },
+        pf.stable.len(),
+        crate::angle::deg(pf.period()),
+        esc(&part.units)
+    );
+    s.push_str("</svg>\n");
+    s
+}
+
+/// The radius function `r(theta)` with its minima (stable) and maxima
+/// (divergent) marked.
+pub fn radius_svg(part: &Part, pf: &PushFunction) -> String {
+    let (w, h) = (640.0, 340.0);
+    let (x0, y0, cw, ch) = (60.0, 280.0, 560.0, 230.0);
+    let samples: Vec<(f64, f64)> = (0..=720)
+        .map(|i| (i as f64 * 0.5, pf.radius((i as f64 * 0.5).to_radians())))
+        .collect();
+    let lo = samples.iter().map(|s| s.1).fold(f64::INFINITY, f64::min);
+    let hi = samples
+        .iter()
+        .map(|s| s.1)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let pad = (hi - lo).max(1e-9) * 0.08;
+    let (ylo, yhi) = (lo - pad, hi + pad);
+    let map = |d: f64, r: f64| (x0 + cw * d / 360.0, y0 - ch * (r - ylo) / (yhi - ylo));
+    let mut s = header(w, h, &format!("{}: radius function", part.name));
+    let _ = writeln!(
+        s,
+        "<text x=\"10\" y=\"20\" font-size=\"15\">{} — radius function r(θ); minima ✕ are stable, maxima ▲ divergent</text>",
+        esc(&part.name)
+    );
+    let frame = Frame {
+        x0,
+        y0,
+        w: cw,
+        h: ch,
+    };
+    axes(&mut s, &frame, &format!("r(θ) [{}]", part.units), ylo, yhi);
+    let path: Vec<String> = samples
+        .iter()
+        .map(|&(d, r)| {
+            let (x, y) = map(d, r);
+            format!("{x:.2},{y:.2}")
+        })
+        .collect();
+    let _ = writeln!(
+        s,
+        "<polyline points=\"{}\" fill=\"none\" stroke=\"#222\" stroke-width=\"1.5\"/>",
+        path.join(" ")
+    );
+    for (j, st) in pf.stable.iter().enumerate() {
+        let (x, y) = map(deg360(st.angle), st.radius);
+        let c = color(pf.class_of(j));
+        let _ = writeln!(
+            s,
+            "<path d=\"M{} {}l8 8M{} {}l-8 8\" stroke=\"{c}\" stroke-width=\"2.5\"/><text x=\"{x:.2}\" y=\"{}\" fill=\"{c}\" text-anchor=\"middle\">{:.1}°</text>",
+            x - 4.0,
+            y - 4.0,
+            x + 4.0,
+            y - 4.0,
+            y + 18.0,
+            deg360(st.angle)
+        );
+    }
+    for d in &pf.divergent {
+        let (x, y) = map(deg360(d.angle), pf.radius(d.angle));
+        let _ = writeln!(
+            s,
+            "<path d=\"M{x:.2} {}l5 8h-10z\" fill=\"#444\"/>",
+            y - 6.0
+        );
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+/// The push function as a step plot.
+pub fn push_svg(part: &Part, pf: &PushFunction) -> String {
+    let (w, h) = (640.0, 340.0);
+    let (x0, y0, cw, ch) = (60.0, 280.0, 560.0, 230.0);
+    let map = |a: f64, b: f64| (x0 + cw * a / 360.0, y0 - ch * b / 360.0);
+    let mut s = header(w, h, &format!("{}: push function", part.name));
+    let _ = writeln!(
+        s,
+        "<text x=\"10\" y=\"20\" font-size=\"15\">{} — push function p(θ): each basin is caught on its stable edge</text>",
+        esc(&part.name)
+    );
+    axes(
+        &mut s,
+        &Frame {
+            x0,
+            y0,
+            w: cw,
+            h: ch,
+        },
+        "p(θ) (degrees)",
+        0.0,
+        360.0,
+    );
+    for (j, st) in pf.stable.iter().enumerate() {
+        let y = deg360(st.angle);
+        let (a, b) = (deg360(st.basin.0), deg360(st.basin.1));
+        let c = color(pf.class_of(j));
+        let segs: Vec<(f64, f64)> = if a < b {
+            vec![(a, b)]
+        } else {
+            vec![(a, 360.0), (0.0, b)]
+        };
+        for (u, v) in segs {
+            let (x1, yy) = map(u, y);
+            let (x2, _) = map(v, y);
+            let _ = writeln!(
+                s,
+                "<line x1=\"{x1:.2}\" y1=\"{yy:.2}\" x2=\"{x2:.2}\" y2=\"{yy:.2}\" stroke=\"{c}\" stroke-width=\"3\"/>"
+            );
+        }
+    }
+    for d in &pf.divergent {
+        let (x, _) = map(deg360(d.angle), 0.0);
+        let _ = writeln!(
+            s,
+            "<line x1=\"{x:.2}\" y1=\"{y0}\" x2=\"{x:.2}\" y2=\"{}\" stroke=\"#999\" stroke-dasharray=\"3 3\"/>",
+            y0 - ch
+        );
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+/// The compact diagram (Figure 13): x at stable, | at divergent, a wrap
+/// mark at the ends.
+pub fn diagram_svg(part: &Part, pf: &PushFunction) -> String {
+    let (w, h) = (640.0, 120.0);
+    let (x0, y, len) = (40.0, 60.0, 560.0);
+    let mut s = header(
+        w,
+        h,
+        &format!("{}: compact push-function diagram", part.name),
+    );
+    let _ = writeln!(
+        s,
+        "<text x=\"10\" y=\"20\" font-size=\"15\">{} — compact push-function diagram (✕ stable, | divergent, ○ wrap at 360°)</text>",
+        esc(&part.name)
+    );
+    let _ = writeln!(
+        s,
+        "<line x1=\"{x0}\" y1=\"{y}\" x2=\"{}\" y2=\"{y}\" stroke=\"#222\" stroke-width=\"1.5\"/><circle cx=\"{x0}\" cy=\"{y}\" r=\"5\" fill=\"white\" stroke=\"#222\"/><circle cx=\"{}\" cy=\"{y}\" r=\"5\" fill=\"white\" stroke=\"#222\"/>",
+        x0 + len,
+        x0 + len
+    );
+    for (j, st) in pf.stable.iter().enumerate() {
+        let x = x0 + len * deg360(st.angle) / 360.0;
+        let c = color(pf.class_of(j));
+        let _ = writeln!(
+            s,
+            "<path d=\"M{} {}l10 10M{} {}l-10 10\" stroke=\"{c}\" stroke-width=\"2.5\"/><text x=\"{x:.2}\" y=\"{}\" text-anchor=\"middle\" fill=\"{c}\">{:.1}°</text>",
+            x - 5.0,
+            y - 5.0,
+            x + 5.0,
+            y - 5.0,
+            y + 24.0,
+            deg360(st.angle)
+        );
+    }
+    for d in &pf.divergent {
+        let x = x0 + len * deg360(d.angle) / 360.0;
+        let _ = writeln!(
+            s,
+            "<line x1=\"{x:.2}\" y1=\"{}\" x2=\"{x:.2}\" y2=\"{}\" stroke=\"#222\" stroke-width=\"2\"/>",
+            y - 12.0,
+            y + 12.0
+        );
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+/// A plan storyboard (the spirit of Figure 14): one row per stage, each
+/// possible orientation drawn resting on the fence before the push, and
+/// the push, converging to one.
+pub fn storyboard_svg(part: &Part, pf: &PushFunction, plan: &Plan) -> String {
+    let r = part.max_radius();
+    let cell = 110.0;
+    let rows: Vec<(String, Vec<usize>)> = {
+        let mut v = vec![("after the initial catch".to_string(), plan.initial.clone())];
+        for (k, st) in plan.stages.iter().enumerate() {
+            v.push((
+                format!(
+                    "stage {}: tilt {} {:.1}°, push {:+.2}° → catch",
+                    k + 1,
+                    st.tilt.as_str(),
+                    crate::angle::deg(st.tilt_angle),
+                    crate::angle::deg(st.push)
+                ),
+                st.after.clone(),
+            ));
+        }
+        v
+    };
+    let cols = plan.initial.len().max(1);
+    let (w, h) = (
+        (40.0 + cols as f64 * cell).max(640.0),
+        50.0 + rows.len() as f64 * (cell + 24.0),
+    );
+    let mut s = header(w, h, &format!("{}: plan storyboard", part.name));
+    let _ = writeln!(
+        s,
+        "<text x=\"10\" y=\"20\" font-size=\"15\">{} — plan storyboard ({} stages): possible orientations on the fence</text>",
+        esc(&part.name),
+        plan.stages.len()
+    );
+    let scale = 0.38 * cell / r;
+    for (ri, (title, set)) in rows.iter().enumerate() {
+        let top = 40.0 + ri as f64 * (cell + 24.0);
+        let _ = writeln!(
+            s,
+            "<text x=\"10\" y=\"{}\">{}</text>",
+            top + 12.0,
+            esc(title)
+        );
+        let fence_y = top + cell + 6.0;
+        let _ = writeln!(
+            s,
+            "<line x1=\"20\" y1=\"{fence_y}\" x2=\"{}\" y2=\"{fence_y}\" stroke=\"#222\" stroke-width=\"2\"/>",
+            w - 20.0
+        );
+        for (ci, &c) in set.iter().enumerate() {
+            let st = &pf.stable[c];
+            let rot = Rotation2::new(-std::f64::consts::FRAC_PI_2 - st.angle);
+            let cx = 20.0 + (ci as f64 + 0.5) * cell;
+            let h0 = st.radius;
+            let pts: Vec<String> = part
+                .outline
+                .iter()
+                .map(|p| {
+                    let q = rot * (p - part.center);
+                    format!(
+                        "{:.2},{:.2}",
+                        cx + q.x * scale,
+                        fence_y - (q.y + h0) * scale
+                    )
+                })
+                .collect();
+            let col = color(pf.class_of(c));
+            let _ = writeln!(
+                s,
+                "<polygon points=\"{}\" fill=\"{col}\" fill-opacity=\"0.18\" stroke=\"{col}\" stroke-width=\"1.5\"/>",
+                pts.join(" ")
+            );
+            let _ = writeln!(
+                s,
+                "<text x=\"{cx:.2}\" y=\"{}\" text-anchor=\"middle\" fill=\"{col}\">{} {:.1}°</text>",
+                top + 28.0,
+                label(pf.class_of(c)),
+                out_deg(st.angle)
+            );
+        }
+    }
+    s.push_str("</svg>\n");
+    s
+}
+
+/// All pictures of a part (and its plan, if any), as `(file name, SVG)`.
+pub fn pictures(part: &Part, pf: &PushFunction, plan: Option<&Plan>) -> Vec<(String, String)> {
+    let mut v = vec![
+        ("part.svg".to_string(), part_svg(part, pf)),
+        ("radius.svg".to_string(), radius_svg(part, pf)),
+        ("push.svg".to_string(), push_svg(part, pf)),
+        ("diagram.svg".to_string(), diagram_svg(part, pf)),
+    ];
+    if let Some(p) = plan {
+        v.push(("storyboard.svg".to_string(), storyboard_svg(part, pf, p)));
+    }
+    v
+}

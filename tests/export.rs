@@ -1,0 +1,97 @@
+//! Pictures: every shipped part exports well-formed SVG, the drawings carry
+//! what they claim, and the README's pictures are what the command writes.
+
+use assert_cmd::Command;
+
+fn parse(svg: &str) -> roxmltree::Document<'_> {
+    let doc = roxmltree::Document::parse(svg).expect("well-formed SVG");
+    assert_eq!(doc.root_element().tag_name().name(), "svg");
+    doc
+}
+
+#[test]
+fn every_part_exports_well_formed_pictures() {
+    for e in std::fs::read_dir("parts").unwrap() {
+        let path = e.unwrap().path();
+        if path.extension().is_none_or(|x| x != "toml") {
+            continue;
+        }
+        let part = onejoc::part::load_part(&path).unwrap();
+        let pf = onejoc::mechanics::PushFunction::from_part(&part).unwrap();
+        let plan = match onejoc::plan::plan_auto(&pf, &onejoc::plan::PlanOptions::default()) {
+            onejoc::plan::PlanOutcome::Plan(p) => Some(p),
+            _ => None,
+        };
+        let pics = onejoc::export::pictures(&part, &pf, plan.as_ref());
+        assert_eq!(pics.len(), if plan.is_some() { 5 } else { 4 });
+        for (name, svg) in &pics {
+            let doc = parse(svg);
+            let title = doc.descendants().find(|n| n.has_tag_name("title")).unwrap();
+            assert!(title.text().unwrap().contains(&part.name), "{name}");
+        }
+        // The part picture marks every stable edge (one thick line each).
+        let doc = parse(&pics[0].1);
+        let thick = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("line") && n.attribute("stroke-width") == Some("4"))
+            .count();
+        assert_eq!(thick, pf.stable.len(), "{}", path.display());
+        // The storyboard has one row per stage plus the initial catch.
+        if let Some(p) = &plan {
+            let doc = parse(&pics[4].1);
+            let rows = doc
+                .descendants()
+                .filter(|n| n.has_tag_name("line") && n.attribute("stroke-width") == Some("2"))
+                .count();
+            assert_eq!(rows, p.stages.len() + 1);
+        }
+    }
+}
+
+#[test]
+fn readme_pictures_are_current() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = Command::cargo_bin("onejoc")
+        .unwrap()
+        .args(["export", "parts/right_triangle.toml", "--out"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let readme = std::fs::read_to_string("README.md").unwrap();
+    for name in [
+        "part.svg",
+        "radius.svg",
+        "push.svg",
+        "diagram.svg",
+        "storyboard.svg",
+    ] {
+        let fresh = std::fs::read_to_string(dir.path().join(name)).unwrap();
+        let saved = std::fs::read_to_string(format!("assets/triangle/{name}")).unwrap();
+        assert_eq!(
+            fresh, saved,
+            "assets/triangle/{name} is stale: rerun tools/update_frames.sh"
+        );
+        assert!(
+            readme.contains(&format!("assets/triangle/{name}")),
+            "README does not show {name}"
+        );
+    }
+    let bad = Command::cargo_bin("onejoc")
+        .unwrap()
+        .args([
+            "export",
+            "parts/right_triangle.toml",
+            "--format",
+            "png",
+            "--out",
+        ])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(1));
+}
