@@ -134,6 +134,24 @@ pub enum Command {
         #[command(flatten)]
         opts: PlanArgs,
     },
+    /// Import a part from a CAD outline (SVG): the largest closed outline is
+    /// the part, closed outlines inside it are holes.
+    Import {
+        /// The SVG file.
+        file: PathBuf,
+        /// Keep only the group (layer) with this id or label.
+        #[arg(long, value_name = "NAME")]
+        layer: Option<String>,
+        /// Multiply every coordinate (after units) by this.
+        #[arg(long, default_value_t = 1.0)]
+        scale: f64,
+        /// Largest deviation of flattened curves from the true curve, mm.
+        #[arg(long, value_name = "MM", default_value_t = 0.05)]
+        tolerance: f64,
+        /// Write the part file here (default: print it).
+        #[arg(short = 'o', long = "out", value_name = "PART.toml")]
+        out: Option<PathBuf>,
+    },
     /// Re-execute a saved plan against the current part file.
     ///
     /// Exit status 0: still valid; 3: no longer orients the part; 1: bad input.

@@ -140,6 +140,13 @@ pub fn part_svg(part: &Part, pf: &PushFunction) -> String {
         "<polygon points=\"{}\" fill=\"#eef3f7\" stroke=\"#222\" stroke-width=\"1.5\"/>",
         poly(&pts)
     );
+    for h in &part.holes {
+        let _ = writeln!(
+            s,
+            "<polygon points=\"{}\" fill=\"white\" stroke=\"#222\" stroke-width=\"1.5\"/>",
+            poly(h)
+        );
+    }
     let _ = writeln!(
         s,
         "<polygon points=\"{}\" fill=\"none\" stroke=\"#777\" stroke-dasharray=\"5 4\"/>",

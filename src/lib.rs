@@ -6,6 +6,7 @@
 
 pub mod angle;
 pub mod export;
+pub mod import;
 pub mod mechanics;
 pub mod part;
 pub mod plan;
@@ -38,5 +39,6 @@ pub fn default_part() -> part::Part {
         center: nalgebra::Point2::new(20.0, 10.0),
         center_given: false,
         center_uncertainty: 0.0,
+        holes: vec![],
     })
 }

@@ -215,6 +215,68 @@ fn simulate_cmd(
     out(&s)
 }
 
+fn import_cmd(
+    file: &Path,
+    layer: Option<&str>,
+    scale: f64,
+    tol: f64,
+    dest: Option<&Path>,
+) -> Result<(), Failure> {
+    if !(scale.is_finite() && scale > 0.0 && tol.is_finite() && tol > 0.0) {
+        return Err(Failure::Message(
+            "--scale and --tolerance must be positive numbers".into(),
+        ));
+    }
+    let ext = file
+        .extension()
+        .map(|e| e.to_string_lossy().to_lowercase())
+        .unwrap_or_default();
+    if ext == "dxf" {
+        return Err(Failure::Message(format!(
+            "{}: DXF import is not supported yet; export the outline as SVG",
+            file.display()
+        )));
+    }
+    let text = std::fs::read_to_string(file)
+        .map_err(|e| Failure::Message(format!("{}: cannot read: {e}", file.display())))?;
+    let imp = onejoc::import::import_svg(&text, scale, tol, layer)
+        .map_err(|e| Failure::Message(format!("{}: {e}", file.display())))?;
+    let name = file
+        .file_stem()
+        .map_or("part".into(), |s| s.to_string_lossy().into_owned());
+    let toml = onejoc::import::to_part_toml(&name, &imp, &file.display().to_string());
+    // The imported part must be a valid part: check it as the loader would.
+    let part = onejoc::part::parse_part(&file.display().to_string(), &toml, &name)?;
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for p in &part.outline {
+        (x0, x1, y0, y1) = (x0.min(p.x), x1.max(p.x), y0.min(p.y), y1.max(p.y));
+    }
+    eprintln!(
+        "imported {}: outline of {} vertices, {} hole{}, {:.2} x {:.2} mm (x {x0:.2}..{x1:.2}, y {y0:.2}..{y1:.2}), area {:.2} mm²",
+        file.display(),
+        imp.outline.len(),
+        imp.holes.len(),
+        if imp.holes.len() == 1 { "" } else { "s" },
+        x1 - x0,
+        y1 - y0,
+        part.area()
+    );
+    for i in &imp.ignored {
+        eprintln!("ignored: {i}");
+    }
+    match dest {
+        Some(d) => {
+            std::fs::write(d, toml).map_err(|e| Failure::Message(format!("{}: {e}", d.display())))
+        }
+        None => out(&toml),
+    }
+}
+
 fn export_cmd(
     part_arg: Option<&Path>,
     plan_arg: Option<&Path>,
@@ -589,6 +651,14 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
             .map(|_| ExitCode::SUCCESS)
         }
         Some(Command::Check { plan, part, json }) => check_cmd(&plan, part.as_deref(), json),
+        Some(Command::Import {
+            file,
+            layer,
+            scale,
+            tolerance,
+            out: dest,
+        }) => import_cmd(&file, layer.as_deref(), scale, tolerance, dest.as_deref())
+            .map(|_| ExitCode::SUCCESS),
         Some(Command::Export {
             part,
             plan,

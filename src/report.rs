@@ -53,6 +53,8 @@ pub struct AnalysisOut {
     pub area: f64,
     /// Number of outline vertices (after merging collinear ones).
     pub outline_vertices: usize,
+    /// Number of holes.
+    pub holes: usize,
     /// Convex hull, CCW.
     pub hull: Vec<[f64; 2]>,
     /// Stable edges sorted by angle.
@@ -84,6 +86,7 @@ pub fn analysis(part: &Part, pf: &PushFunction) -> AnalysisOut {
         center_given: part.center_given,
         area: r9(part.area().abs()),
         outline_vertices: part.outline.len(),
+        holes: part.holes.len(),
         hull: pf.hull.iter().map(|p| [p.x, p.y]).collect(),
         stable: pf
             .stable

@@ -32,7 +32,11 @@ struct PartFile {
     vertices: Spanned<Vec<Spanned<Vec<f64>>>>,
     center: Option<Spanned<Vec<f64>>>,
     center_uncertainty: Option<Spanned<f64>>,
+    holes: Option<Spanned<Vec<Spanned<Vec<SpannedPoint>>>>>,
 }
+
+/// A point as written in the file, with its place.
+type SpannedPoint = Spanned<Vec<f64>>;
 
 /// A part file that could not be loaded: where, what, and how to fix it.
 #[derive(Debug, Clone, Error, Diagnostic)]
@@ -164,11 +168,27 @@ pub fn parse_part(path: &str, text: &str, default_name: &str) -> Result<Part, Pa
         Some(c) => Some(pair(c, "center")?),
         None => None,
     };
-    let mut part = Part::new(
+    let mut holes: Vec<Vec<[f64; 2]>> = Vec::new();
+    if let Some(hs) = &file.holes {
+        for (k, h) in hs.get_ref().iter().enumerate() {
+            let mut v = Vec::with_capacity(h.get_ref().len());
+            for (i, p) in h.get_ref().iter().enumerate() {
+                v.push(pair(p, &format!("hole {k} vertex {i}"))?);
+            }
+            holes.push(v);
+        }
+    }
+    let hole_span = |k: usize| {
+        file.holes
+            .as_ref()
+            .and_then(|hs| hs.get_ref().get(k).map(|h| h.span()))
+    };
+    let mut part = Part::with_holes(
         file.name
             .as_ref()
             .map_or(default_name.to_string(), |n| n.get_ref().clone()),
         &verts,
+        &holes,
         center,
     )
     .map_err(|g| {
@@ -214,6 +234,16 @@ pub fn parse_part(path: &str, text: &str, default_name: &str) -> Result<Part, Pa
                     "list the vertices in order around the outline, so no two edges cross",
                 )
             }
+            GeometryError::BadHole { hole, .. } => err(
+                hole_span(hole),
+                msg,
+                "a hole is a list of at least three [x, y] points, in order, not crossing itself",
+            ),
+            GeometryError::HoleOutside { hole } => err(
+                hole_span(hole),
+                msg,
+                "holes must lie strictly inside the outline and apart from each other",
+            ),
             GeometryError::CenterOutside { .. } | GeometryError::CenterNotFinite => err(
                 file.center.as_ref().map(|c| c.span()),
                 msg,
@@ -248,7 +278,7 @@ pub fn parse_part(path: &str, text: &str, default_name: &str) -> Result<Part, Pa
 
 fn toml_help(msg: &str) -> &'static str {
     if msg.contains("unknown field") {
-        "the keys of a part file are name, units, vertices, center and center_uncertainty"
+        "the keys of a part file are name, units, vertices, holes, center and center_uncertainty"
     } else if msg.contains("missing field") {
         "add vertices = [[x, y], ...] with at least three points"
     } else if msg.contains("invalid length") || msg.contains("expected an array") {

@@ -47,6 +47,12 @@ pub enum GeometryError {
         "the center of friction ({x}, {y}) is not strictly inside the part's convex hull: no stable rest exists"
     )]
     CenterOutside { x: f64, y: f64 },
+    /// A hole is not a valid polygon.
+    #[error("hole {hole} is not a valid outline: {why}")]
+    BadHole { hole: usize, why: String },
+    /// A hole is not strictly inside the outline, or crosses it or another hole.
+    #[error("hole {hole} is not strictly inside the outline, or crosses it or another hole")]
+    HoleOutside { hole: usize },
     /// The center is not finite or too large.
     #[error("the center of friction is not a finite number within 1e9")]
     CenterNotFinite,
@@ -274,6 +280,55 @@ pub(crate) fn find_self_intersection(pts: &[Point2<f64>]) -> Option<(usize, usiz
         }
     }
     found
+}
+
+/// Whether `p` is inside the polygon `poly` (even-odd rule).
+fn inside(poly: &[Point2<f64>], p: Point2<f64>) -> bool {
+    let n = poly.len();
+    let mut c = false;
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[(i + 1) % n]);
+        if (a.y > p.y) != (b.y > p.y) && p.x < a.x + (p.y - a.y) * (b.x - a.x) / (b.y - a.y) {
+            c = !c;
+        }
+    }
+    c
+}
+
+/// Check a hole against the outline and the holes before it: strictly
+/// inside the outline, outside the other holes, no edges crossing or
+/// touching.
+pub(crate) fn check_hole(
+    outline: &[Point2<f64>],
+    others: &[Vec<Point2<f64>>],
+    hole: &[Point2<f64>],
+    k: usize,
+) -> Result<(), GeometryError> {
+    let bad = Err(GeometryError::HoleOutside { hole: k });
+    if !hole.iter().all(|p| inside(outline, *p)) {
+        return bad;
+    }
+    let edges = |poly: &[Point2<f64>]| -> Vec<(Point2<f64>, Point2<f64>)> {
+        (0..poly.len())
+            .map(|i| (poly[i], poly[(i + 1) % poly.len()]))
+            .collect()
+    };
+    let mine = edges(hole);
+    let mut theirs = edges(outline);
+    for o in others {
+        if o.iter().any(|p| inside(hole, *p)) || hole.iter().any(|p| inside(o, *p)) {
+            return bad;
+        }
+        theirs.extend(edges(o));
+    }
+    for (a, b) in &mine {
+        for (c, d) in &theirs {
+            if segments_meet(*a, *b, *c, *d) {
+                return bad;
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Check that `c` lies strictly inside the convex hull of the outline.

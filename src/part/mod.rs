@@ -31,6 +31,8 @@ pub struct Part {
     /// How far the true center of friction may be from `center` (the file's
     /// `center_uncertainty`, 0 if absent): plans must work for the whole disk.
     pub center_uncertainty: f64,
+    /// Holes (each CCW): they move the area centroid, not the hull.
+    pub holes: Vec<Vec<Point2<f64>>>,
 }
 
 impl Part {
@@ -43,7 +45,40 @@ impl Part {
         vertices: &[[f64; 2]],
         center: Option<[f64; 2]>,
     ) -> Result<Part, GeometryError> {
-        let (outline, centroid) = geometry::validate_outline(vertices)?;
+        Part::with_holes(name, vertices, &[], center)
+    }
+
+    /// A part with holes: each hole a simple polygon strictly inside the
+    /// outline, crossing neither it nor another hole. Holes change the area
+    /// centroid (the default center of friction), not the hull.
+    pub fn with_holes(
+        name: impl Into<String>,
+        vertices: &[[f64; 2]],
+        holes: &[Vec<[f64; 2]>],
+        center: Option<[f64; 2]>,
+    ) -> Result<Part, GeometryError> {
+        let (outline, outer_centroid) = geometry::validate_outline(vertices)?;
+        let mut hole_pts = Vec::with_capacity(holes.len());
+        let (mut area, mut moment) = (
+            geometry::signed_area(&outline).abs(),
+            outer_centroid.coords * geometry::signed_area(&outline).abs(),
+        );
+        for (k, h) in holes.iter().enumerate() {
+            let (hp, hc) = geometry::validate_outline(h).map_err(|e| GeometryError::BadHole {
+                hole: k,
+                why: e.to_string(),
+            })?;
+            geometry::check_hole(&outline, &hole_pts, &hp, k)?;
+            let a = geometry::signed_area(&hp).abs();
+            area -= a;
+            moment -= hc.coords * a;
+            hole_pts.push(hp);
+        }
+        let centroid = if hole_pts.is_empty() {
+            outer_centroid
+        } else {
+            Point2::from(moment / area)
+        };
         let c = match center {
             Some([x, y]) => {
                 geometry::check_coord(x, y).map_err(|_| GeometryError::CenterNotFinite)?;
@@ -59,12 +94,18 @@ impl Part {
             center: c,
             center_given: center.is_some(),
             center_uncertainty: 0.0,
+            holes: hole_pts,
         })
     }
 
-    /// Signed area of the outline (positive: the outline is CCW).
+    /// Area of the part: the outline's less its holes'.
     pub fn area(&self) -> f64 {
         geometry::signed_area(&self.outline)
+            - self
+                .holes
+                .iter()
+                .map(|h| geometry::signed_area(h))
+                .sum::<f64>()
     }
 
     /// Area centroid of the outline.
@@ -86,6 +127,11 @@ impl Part {
         let rot = nalgebra::Rotation2::new(angle);
         Part {
             outline: self.outline.iter().map(|p| rot * p).collect(),
+            holes: self
+                .holes
+                .iter()
+                .map(|h| h.iter().map(|p| rot * p).collect())
+                .collect(),
             center: rot * self.center,
             ..self.clone()
         }
@@ -95,6 +141,11 @@ impl Part {
     pub fn translated(&self, d: Vector2<f64>) -> Part {
         Part {
             outline: self.outline.iter().map(|p| p + d).collect(),
+            holes: self
+                .holes
+                .iter()
+                .map(|h| h.iter().map(|p| p + d).collect())
+                .collect(),
             center: self.center + d,
             ..self.clone()
         }

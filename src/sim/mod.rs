@@ -95,8 +95,22 @@ impl Machine {
 /// triangles from the center, each integrated in polar coordinates,
 /// `int R(psi)^3 / 3 dpsi` with `R = h / cos(psi)`.
 pub fn rho_c(part: &Part) -> f64 {
-    let c = part.center;
-    let n = part.outline.len();
+    let (mut integral, mut area) = polar_integral(&part.outline, part.center);
+    for h in &part.holes {
+        let (hi, ha) = polar_integral(h, part.center);
+        integral -= hi;
+        area -= ha;
+    }
+    if area == 0.0 {
+        0.0
+    } else {
+        (integral / area).abs()
+    }
+}
+
+/// `(int |x - c| dA, area)` of a polygon, signed by its winding.
+fn polar_integral(poly: &[nalgebra::Point2<f64>], c: nalgebra::Point2<f64>) -> (f64, f64) {
+    let n = poly.len();
     let sec3 = |psi: f64| {
         let (s, co) = psi.sin_cos();
         let sec = 1.0 / co;
@@ -105,8 +119,8 @@ pub fn rho_c(part: &Part) -> f64 {
     let mut integral = 0.0;
     let mut area = 0.0;
     for i in 0..n {
-        let a = part.outline[i] - c;
-        let b = part.outline[(i + 1) % n] - c;
+        let a = poly[i] - c;
+        let b = poly[(i + 1) % n] - c;
         let cross = a.x * b.y - a.y * b.x;
         area += cross / 2.0;
         let e = b - a;
@@ -114,22 +128,13 @@ pub fn rho_c(part: &Part) -> f64 {
         if len == 0.0 || cross == 0.0 {
             continue;
         }
-        // Distance to the edge's line and the foot's parameter.
         let h = cross.abs() / len;
         let t = -a.dot(&e) / (len * len);
         let foot = a + e * t;
-        let psi = |p: Vector2<f64>| {
-            let s = (p - foot).dot(&e) / len;
-            (s / h).atan()
-        };
-        let (pa, pb) = (psi(a), psi(b));
-        integral += cross.signum() * h.powi(3) / 3.0 * (sec3(pb) - sec3(pa)).abs();
+        let psi = |p: Vector2<f64>| ((p - foot).dot(&e) / len / h).atan();
+        integral += cross.signum() * h.powi(3) / 3.0 * (sec3(psi(b)) - sec3(psi(a))).abs();
     }
-    if area == 0.0 {
-        0.0
-    } else {
-        (integral / area).abs()
-    }
+    (integral, area)
 }
 
 /// Angle (radians) the fence's nudge turns the part past a metastable edge.

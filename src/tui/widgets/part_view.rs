@@ -95,11 +95,13 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
                     .iter()
                     .filter(|p| (p.center - pose.center).norm() < 0.6 * r)
                     .count();
-                let n = outline.len();
-                for i in 0..n {
-                    let p = Scene::world(app, pose, outline[i]);
-                    let q = Scene::world(app, pose, outline[(i + 1) % n]);
-                    ctx.draw(&Line::new(p.x, p.y, q.x, q.y, color));
+                for ring in std::iter::once(outline).chain(app.part.holes.iter()) {
+                    let n = ring.len();
+                    for i in 0..n {
+                        let p = Scene::world(app, pose, ring[i]);
+                        let q = Scene::world(app, pose, ring[(i + 1) % n]);
+                        ctx.draw(&Line::new(p.x, p.y, q.x, q.y, color));
+                    }
                 }
                 // Stable edges: a dot at the foot of the center on each.
                 let feet: Vec<(f64, f64)> = app

@@ -1,0 +1,336 @@
+//! Parts from CAD outlines (issue 9, the import half): SVG `polygon`,
+//! `polyline`, `rect` and `path` (lines and curves, flattened to a
+//! tolerance), with transforms and units. The largest closed outline is the
+//! part; closed outlines inside it are holes; everything else is reported
+//! as ignored.
+
+use std::str::FromStr;
+
+use svgtypes::{SimplePathSegment, SimplifyingPathParser, Transform};
+
+/// What an import produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Imported {
+    /// The outline, in mm (y up).
+    pub outline: Vec<[f64; 2]>,
+    /// Holes, in mm.
+    pub holes: Vec<Vec<[f64; 2]>>,
+    /// What was ignored, and why.
+    pub ignored: Vec<String>,
+}
+
+fn compose(a: &Transform, b: &Transform) -> Transform {
+    // a then b applied to points: p -> a(b(p)).
+    Transform::new(
+        a.a * b.a + a.c * b.b,
+        a.b * b.a + a.d * b.b,
+        a.a * b.c + a.c * b.d,
+        a.b * b.c + a.d * b.d,
+        a.a * b.e + a.c * b.f + a.e,
+        a.b * b.e + a.d * b.f + a.f,
+    )
+}
+
+fn apply(t: &Transform, x: f64, y: f64) -> [f64; 2] {
+    [t.a * x + t.c * y + t.e, t.b * x + t.d * y + t.f]
+}
+
+/// Millimetres per unit of an SVG length unit.
+fn mm_per(unit: svgtypes::LengthUnit) -> Option<f64> {
+    use svgtypes::LengthUnit::*;
+    Some(match unit {
+        None | Px => 25.4 / 96.0,
+        Mm => 1.0,
+        Cm => 10.0,
+        In => 25.4,
+        Pt => 25.4 / 72.0,
+        Pc => 25.4 / 6.0,
+        _ => return Option::None,
+    })
+}
+
+fn num(n: &roxmltree::Node, name: &str) -> f64 {
+    n.attribute(name)
+        .and_then(|v| svgtypes::Length::from_str(v).ok())
+        .map_or(0.0, |l| l.number)
+}
+
+fn flatten_cubic(
+    out: &mut Vec<[f64; 2]>,
+    p0: [f64; 2],
+    p1: [f64; 2],
+    p2: [f64; 2],
+    p3: [f64; 2],
+    tol: f64,
+) {
+    let d = |a: [f64; 2], b: [f64; 2]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
+    let len = d(p0, p1) + d(p1, p2) + d(p2, p3);
+    let n = ((len / tol.max(1e-9)).sqrt().ceil() as usize).clamp(1, 2000);
+    for k in 1..=n {
+        let t = k as f64 / n as f64;
+        let u = 1.0 - t;
+        let b = [u * u * u, 3.0 * u * u * t, 3.0 * u * t * t, t * t * t];
+        out.push([
+            b[0] * p0[0] + b[1] * p1[0] + b[2] * p2[0] + b[3] * p3[0],
+            b[0] * p0[1] + b[1] * p1[1] + b[2] * p2[1] + b[3] * p3[1],
+        ]);
+    }
+}
+
+/// Rings (closed or open) of a path's data, in user units.
+/// A ring of points and whether it was closed.
+type Ring = (Vec<[f64; 2]>, bool);
+
+fn path_rings(data: &str, tol: f64) -> Result<Vec<Ring>, String> {
+    let mut rings: Vec<Ring> = Vec::new();
+    let mut cur: Vec<[f64; 2]> = Vec::new();
+    for seg in SimplifyingPathParser::from(data) {
+        let seg = seg.map_err(|e| format!("bad path data: {e}"))?;
+        let last = cur.last().copied().unwrap_or([0.0, 0.0]);
+        match seg {
+            SimplePathSegment::MoveTo { x, y } => {
+                if cur.len() > 1 {
+                    rings.push((std::mem::take(&mut cur), false));
+                }
+                cur = vec![[x, y]];
+            }
+            SimplePathSegment::LineTo { x, y } => cur.push([x, y]),
+            SimplePathSegment::CurveTo {
+                x1,
+                y1,
+                x2,
+                y2,
+                x,
+                y,
+            } => flatten_cubic(&mut cur, last, [x1, y1], [x2, y2], [x, y], tol),
+            SimplePathSegment::Quadratic { x1, y1, x, y } => {
+                let c1 = [
+                    last[0] + 2.0 / 3.0 * (x1 - last[0]),
+                    last[1] + 2.0 / 3.0 * (y1 - last[1]),
+                ];
+                let c2 = [x + 2.0 / 3.0 * (x1 - x), y + 2.0 / 3.0 * (y1 - y)];
+                flatten_cubic(&mut cur, last, c1, c2, [x, y], tol);
+            }
+            SimplePathSegment::ClosePath => {
+                if cur.len() > 2 {
+                    let start = cur[0];
+                    rings.push((std::mem::take(&mut cur), true));
+                    cur = vec![start];
+                } else {
+                    cur.clear();
+                }
+            }
+        }
+    }
+    if cur.len() > 1 {
+        rings.push((cur, false));
+    }
+    Ok(rings)
+}
+
+fn area(r: &[[f64; 2]]) -> f64 {
+    let n = r.len();
+    (0..n)
+        .map(|i| r[i][0] * r[(i + 1) % n][1] - r[(i + 1) % n][0] * r[i][1])
+        .sum::<f64>()
+        / 2.0
+}
+
+fn inside(poly: &[[f64; 2]], p: [f64; 2]) -> bool {
+    let n = poly.len();
+    let mut c = false;
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[(i + 1) % n]);
+        if (a[1] > p[1]) != (b[1] > p[1])
+            && p[0] < a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1])
+        {
+            c = !c;
+        }
+    }
+    c
+}
+
+/// Drop the closing repeat and consecutive duplicates.
+fn clean(mut r: Vec<[f64; 2]>, tol: f64) -> Vec<[f64; 2]> {
+    r.dedup_by(|a, b| (a[0] - b[0]).abs() <= tol * 1e-3 && (a[1] - b[1]).abs() <= tol * 1e-3);
+    while r.len() > 1 {
+        let (f, l) = (r[0], r[r.len() - 1]);
+        if (f[0] - l[0]).abs() <= tol * 1e-3 && (f[1] - l[1]).abs() <= tol * 1e-3 {
+            r.pop();
+        } else {
+            break;
+        }
+    }
+    r
+}
+
+/// Import an SVG document. `scale` multiplies the result (after units),
+/// `tolerance` (mm) bounds the curve flattening, `layer` keeps only the
+/// group with that `id` or `inkscape:label`.
+pub fn import_svg(
+    text: &str,
+    scale: f64,
+    tolerance: f64,
+    layer: Option<&str>,
+) -> Result<Imported, String> {
+    let doc =
+        roxmltree::Document::parse(text).map_err(|e| format!("not an SVG (XML) file: {e}"))?;
+    let root = doc.root_element();
+    if root.tag_name().name() != "svg" {
+        return Err("not an SVG file: the root element is not <svg>".into());
+    }
+    // User units to millimetres: width with a unit over the viewBox width.
+    let width = root
+        .attribute("width")
+        .and_then(|w| svgtypes::Length::from_str(w).ok());
+    let vb_w = root
+        .attribute("viewBox")
+        .map(|v| {
+            v.split([' ', ','])
+                .filter(|s| !s.is_empty())
+                .collect::<Vec<_>>()
+        })
+        .and_then(|v| v.get(2).and_then(|s| s.parse::<f64>().ok()));
+    let unit_mm = match (width, vb_w) {
+        (Some(w), Some(vw)) if vw > 0.0 => {
+            mm_per(w.unit).ok_or("the width's unit is not absolute")? * w.number / vw
+        }
+        _ => 25.4 / 96.0,
+    };
+    let k = unit_mm * scale;
+    let tol_user = tolerance / k.max(1e-12);
+    let mut rings: Vec<Vec<[f64; 2]>> = Vec::new();
+    let mut ignored: Vec<String> = Vec::new();
+    let in_layer = |n: &roxmltree::Node| -> bool {
+        let Some(l) = layer else { return true };
+        n.ancestors().any(|a| {
+            a.has_tag_name("g")
+                && (a.attribute("id") == Some(l)
+                    || a.attributes()
+                        .any(|at| at.name() == "label" && at.value() == l))
+        })
+    };
+    for n in root.descendants().filter(|n| n.is_element()) {
+        let name = n.tag_name().name();
+        if n.ancestors()
+            .any(|a| a.has_tag_name("defs") || a.has_tag_name("clipPath") || a.has_tag_name("mask"))
+        {
+            continue;
+        }
+        let shape = matches!(name, "rect" | "polygon" | "polyline" | "path");
+        if !shape {
+            if matches!(
+                name,
+                "text" | "circle" | "ellipse" | "line" | "image" | "use"
+            ) {
+                ignored.push(format!("<{name}> (not an outline)"));
+            }
+            continue;
+        }
+        if !in_layer(&n) {
+            ignored.push(format!("<{name}> on another layer"));
+            continue;
+        }
+        // The element's transform, composed with its ancestors'.
+        let mut t = Transform::default();
+        let chain: Vec<roxmltree::Node> = n.ancestors().collect();
+        for a in chain.iter().rev() {
+            if let Some(tr) = a.attribute("transform") {
+                let tt =
+                    Transform::from_str(tr).map_err(|e| format!("bad transform {tr:?}: {e}"))?;
+                t = compose(&t, &tt);
+            }
+        }
+        let local: Vec<Ring> = match name {
+            "rect" => {
+                let (x, y, w, h) = (
+                    num(&n, "x"),
+                    num(&n, "y"),
+                    num(&n, "width"),
+                    num(&n, "height"),
+                );
+                if w <= 0.0 || h <= 0.0 {
+                    ignored.push("<rect> of zero size".into());
+                    continue;
+                }
+                vec![(vec![[x, y], [x + w, y], [x + w, y + h], [x, y + h]], true)]
+            }
+            "polygon" | "polyline" => {
+                let pts: Vec<f64> = n
+                    .attribute("points")
+                    .unwrap_or("")
+                    .split([' ', ',', '\n', '\t'])
+                    .filter(|s| !s.is_empty())
+                    .map(|s| {
+                        s.parse::<f64>()
+                            .map_err(|_| format!("bad number {s:?} in <{name}> points"))
+                    })
+                    .collect::<Result<_, _>>()?;
+                let v: Vec<[f64; 2]> = pts.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
+                let closed = name == "polygon" || v.first() == v.last();
+                vec![(v, closed)]
+            }
+            _ => path_rings(n.attribute("d").unwrap_or(""), tol_user)?,
+        };
+        for (ring, closed) in local {
+            let first_last = ring.first() == ring.last();
+            if !(closed || first_last) {
+                ignored.push(format!("an open <{name}>"));
+                continue;
+            }
+            let mm: Vec<[f64; 2]> = ring
+                .iter()
+                .map(|p| {
+                    let [x, y] = apply(&t, p[0], p[1]);
+                    [x * k, -y * k] // SVG's y points down
+                })
+                .collect();
+            let mm = clean(mm, tolerance);
+            if mm.len() >= 3 {
+                rings.push(mm);
+            }
+        }
+    }
+    let Some(best) =
+        (0..rings.len()).max_by(|&a, &b| area(&rings[a]).abs().total_cmp(&area(&rings[b]).abs()))
+    else {
+        return Err("no closed outline found (rect, polygon, closed polyline or path)".into());
+    };
+    let outline = rings[best].clone();
+    let mut holes = Vec::new();
+    for (i, r) in rings.into_iter().enumerate() {
+        if i == best {
+            continue;
+        }
+        if r.iter().all(|p| inside(&outline, *p)) {
+            holes.push(r);
+        } else {
+            ignored.push("a closed outline outside the part".into());
+        }
+    }
+    Ok(Imported {
+        outline,
+        holes,
+        ignored,
+    })
+}
+
+/// The imported part as a part file.
+pub fn to_part_toml(name: &str, imp: &Imported, source: &str) -> String {
+    let pts = |v: &[[f64; 2]]| {
+        v.iter()
+            .map(|[x, y]| format!("[{x:.6}, {y:.6}]"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut s = format!(
+        "# Imported from {source} by onejoc import.\nname = {:?}\nunits = \"mm\"\nvertices = [{}]\n",
+        name,
+        pts(&imp.outline)
+    );
+    if !imp.holes.is_empty() {
+        let hs: Vec<String> = imp.holes.iter().map(|h| format!("[{}]", pts(h))).collect();
+        s.push_str(&format!("holes = [{}]\n", hs.join(", ")));
+    }
+    s
+}
