@@ -291,11 +291,18 @@ pub fn import_svg(
             }
         }
     }
-    let Some(best) =
-        (0..rings.len()).max_by(|&a, &b| area(&rings[a]).abs().total_cmp(&area(&rings[b]).abs()))
-    else {
+    if rings.is_empty() {
         return Err("no closed outline found (rect, polygon, closed polyline or path)".into());
-    };
+    }
+    select(rings, ignored)
+}
+
+/// The largest ring is the outline; rings inside it are holes; others are
+/// reported as ignored.
+fn select(rings: Vec<Vec<[f64; 2]>>, mut ignored: Vec<String>) -> Result<Imported, String> {
+    let best = (0..rings.len())
+        .max_by(|&a, &b| area(&rings[a]).abs().total_cmp(&area(&rings[b]).abs()))
+        .ok_or("no closed outline found")?;
     let outline = rings[best].clone();
     let mut holes = Vec::new();
     for (i, r) in rings.into_iter().enumerate() {
@@ -333,4 +340,182 @@ pub fn to_part_toml(name: &str, imp: &Imported, source: &str) -> String {
         s.push_str(&format!("holes = [{}]\n", hs.join(", ")));
     }
     s
+}
+
+/// Points of an arc from `p` to `q` with DXF bulge `b` (tan of a quarter
+/// of the included angle, positive CCW), excluding `p`, flattened to `tol`.
+fn bulge_arc(out: &mut Vec<[f64; 2]>, p: [f64; 2], q: [f64; 2], b: f64, tol: f64) {
+    let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
+    let l = (dx * dx + dy * dy).sqrt();
+    if b.abs() < 1e-12 || l == 0.0 {
+        out.push(q);
+        return;
+    }
+    let theta = 4.0 * b.atan();
+    let h = (l / 2.0) / (theta / 2.0).tan();
+    let c = [
+        (p[0] + q[0]) / 2.0 - dy / l * h,
+        (p[1] + q[1]) / 2.0 + dx / l * h,
+    ];
+    let r = ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2)).sqrt();
+    arc_points(out, c, r, (p[1] - c[1]).atan2(p[0] - c[0]), theta, tol);
+    if let Some(last) = out.last_mut() {
+        *last = q;
+    }
+}
+
+/// Points of an arc of center `c`, radius `r`, from angle `a0` sweeping
+/// `sweep` radians (excluding the start), flattened to `tol`.
+fn arc_points(out: &mut Vec<[f64; 2]>, c: [f64; 2], r: f64, a0: f64, sweep: f64, tol: f64) {
+    let step = 2.0 * (1.0 - (tol / r.max(1e-12)).min(1.0)).acos().max(1e-3);
+    let n = ((sweep.abs() / step).ceil() as usize).clamp(1, 4000);
+    for k in 1..=n {
+        let a = a0 + sweep * k as f64 / n as f64;
+        out.push([c[0] + r * a.cos(), c[1] + r * a.sin()]);
+    }
+}
+
+fn push_poly(
+    v: &[([f64; 2], f64)],
+    closed: bool,
+    tol: f64,
+    rings: &mut Vec<Vec<[f64; 2]>>,
+    pieces: &mut Vec<Vec<[f64; 2]>>,
+) {
+    if v.len() < 2 {
+        return;
+    }
+    let mut out = vec![v[0].0];
+    let n = v.len();
+    let segs = if closed { n } else { n - 1 };
+    for i in 0..segs {
+        let (p, b) = v[i];
+        let q = v[(i + 1) % n].0;
+        bulge_arc(&mut out, p, q, b, tol);
+    }
+    if closed || v[0].0 == v[n - 1].0 {
+        rings.push(out);
+    } else {
+        pieces.push(out);
+    }
+}
+
+/// Import a DXF drawing: `LWPOLYLINE`, `POLYLINE` (with bulges), `CIRCLE`,
+/// and chains of `LINE` and `ARC` joined end to end. Units from `$INSUNITS`
+/// (unitless is taken as mm).
+pub fn import_dxf(
+    bytes: &[u8],
+    scale: f64,
+    tolerance: f64,
+    layer: Option<&str>,
+) -> Result<Imported, String> {
+    use dxf::entities::EntityType;
+    let drawing = dxf::Drawing::load(&mut std::io::Cursor::new(bytes))
+        .map_err(|e| format!("not a readable DXF file: {e}"))?;
+    let unit = match drawing.header.default_drawing_units {
+        dxf::enums::Units::Inches => 25.4,
+        dxf::enums::Units::Feet => 304.8,
+        dxf::enums::Units::Centimeters => 10.0,
+        dxf::enums::Units::Meters => 1000.0,
+        _ => 1.0,
+    };
+    let k = unit * scale;
+    let tol = tolerance / k.max(1e-12);
+    let mut rings: Vec<Vec<[f64; 2]>> = Vec::new();
+    let mut pieces: Vec<Vec<[f64; 2]>> = Vec::new();
+    let mut ignored: Vec<String> = Vec::new();
+    for e in drawing.entities() {
+        if layer.is_some_and(|l| e.common.layer != l) {
+            ignored.push(format!("an entity on layer {:?}", e.common.layer));
+            continue;
+        }
+        match &e.specific {
+            EntityType::LwPolyline(p) => {
+                let v: Vec<([f64; 2], f64)> =
+                    p.vertices.iter().map(|v| ([v.x, v.y], v.bulge)).collect();
+                push_poly(&v, p.is_closed(), tol, &mut rings, &mut pieces);
+            }
+            EntityType::Polyline(p) => {
+                let v: Vec<([f64; 2], f64)> = p
+                    .vertices()
+                    .map(|v| ([v.location.x, v.location.y], v.bulge))
+                    .collect();
+                push_poly(&v, p.is_closed(), tol, &mut rings, &mut pieces);
+            }
+            EntityType::Circle(c) => {
+                let mut r = vec![[c.center.x + c.radius, c.center.y]];
+                arc_points(
+                    &mut r,
+                    [c.center.x, c.center.y],
+                    c.radius,
+                    0.0,
+                    std::f64::consts::TAU,
+                    tol,
+                );
+                r.pop();
+                rings.push(r);
+            }
+            EntityType::Line(l) => pieces.push(vec![[l.p1.x, l.p1.y], [l.p2.x, l.p2.y]]),
+            EntityType::Arc(a) => {
+                let (s0, s1) = (a.start_angle.to_radians(), a.end_angle.to_radians());
+                let sweep = (s1 - s0).rem_euclid(std::f64::consts::TAU);
+                let sweep = if sweep == 0.0 {
+                    std::f64::consts::TAU
+                } else {
+                    sweep
+                };
+                let c = [a.center.x, a.center.y];
+                let mut v = vec![[c[0] + a.radius * s0.cos(), c[1] + a.radius * s0.sin()]];
+                arc_points(&mut v, c, a.radius, s0, sweep, tol);
+                pieces.push(v);
+            }
+            other => {
+                let kind = format!("{other:?}");
+                ignored.push(format!(
+                    "a {} entity",
+                    kind.split(['(', ' ', '{']).next().unwrap_or("?")
+                ));
+            }
+        }
+    }
+    // Chain open pieces end to end into closed rings.
+    let near = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs() <= tol && (a[1] - b[1]).abs() <= tol;
+    while let Some(mut chain) = pieces.pop() {
+        while let Some(&end) = chain.last() {
+            let Some(i) = pieces.iter().position(|p| {
+                p.first().is_some_and(|&f| near(f, end)) || p.last().is_some_and(|&l| near(l, end))
+            }) else {
+                break;
+            };
+            let mut p = pieces.swap_remove(i);
+            if !p.first().is_some_and(|&f| near(f, end)) {
+                p.reverse();
+            }
+            chain.extend(p.into_iter().skip(1));
+        }
+        let closed = chain.len() > 3
+            && chain
+                .first()
+                .zip(chain.last())
+                .is_some_and(|(&f, &l)| near(f, l));
+        if closed {
+            rings.push(chain);
+        } else {
+            ignored.push("an open chain of lines and arcs".into());
+        }
+    }
+    let rings: Vec<Vec<[f64; 2]>> = rings
+        .into_iter()
+        .map(|r| {
+            clean(
+                r.into_iter().map(|[x, y]| [x * k, y * k]).collect(),
+                tolerance,
+            )
+        })
+        .filter(|r| r.len() >= 3)
+        .collect();
+    if rings.is_empty() {
+        return Err("no closed outline found (LWPOLYLINE, POLYLINE, CIRCLE, or a closed chain of LINE and ARC)".into());
+    }
+    select(rings, ignored)
 }

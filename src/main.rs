@@ -231,16 +231,14 @@ fn import_cmd(
         .extension()
         .map(|e| e.to_string_lossy().to_lowercase())
         .unwrap_or_default();
-    if ext == "dxf" {
-        return Err(Failure::Message(format!(
-            "{}: DXF import is not supported yet; export the outline as SVG",
-            file.display()
-        )));
-    }
-    let text = std::fs::read_to_string(file)
+    let bytes = std::fs::read(file)
         .map_err(|e| Failure::Message(format!("{}: cannot read: {e}", file.display())))?;
-    let imp = onejoc::import::import_svg(&text, scale, tol, layer)
-        .map_err(|e| Failure::Message(format!("{}: {e}", file.display())))?;
+    let imp = match ext.as_str() {
+        "dxf" => onejoc::import::import_dxf(&bytes, scale, tol, layer),
+        "svg" => onejoc::import::import_svg(&String::from_utf8_lossy(&bytes), scale, tol, layer),
+        _ => Err("unsupported file type: use .svg or .dxf".into()),
+    }
+    .map_err(|e| Failure::Message(format!("{}: {e}", file.display())))?;
     let name = file
         .file_stem()
         .map_or("part".into(), |s| s.to_string_lossy().into_owned());

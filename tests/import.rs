@@ -110,12 +110,6 @@ fn bad_or_unsupported_files_are_errors_not_panics() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(expect), "{svg}: {err}");
     }
-    let dir = tempfile::tempdir().unwrap();
-    let p = dir.path().join("x.dxf");
-    std::fs::write(&p, "0\nEOF\n").unwrap();
-    let out = onejoc().arg("import").arg(&p).output().unwrap();
-    assert_eq!(out.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("DXF import is not supported yet"));
 }
 
 #[test]
@@ -168,4 +162,56 @@ fn holes_in_part_files_are_validated() {
     // 1600 - 100 = 1500; moment (20,20)*1600 - (30,30)*100.
     assert!((part.area() - 1500.0).abs() < 1e-9);
     assert!((part.center.x - (20.0 * 1600.0 - 3000.0) / 1500.0).abs() < 1e-9);
+}
+
+#[test]
+fn the_shipped_dxf_imports_with_its_layer() {
+    let out = onejoc()
+        .args(["import", "parts/plate.dxf", "--layer", "PART"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let toml = String::from_utf8(out.stdout).unwrap();
+    // The shipped part file is this import (its first comment line aside).
+    let shipped = std::fs::read_to_string("parts/plate_dxf.toml").unwrap();
+    assert_eq!(
+        toml.lines().skip(1).collect::<Vec<_>>(),
+        shipped.lines().skip(1).collect::<Vec<_>>()
+    );
+    let report = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        report.contains("2 holes") && report.contains("53.70 x 30.00 mm"),
+        "{report}"
+    );
+    assert!(
+        report.contains("ignored: an entity on layer \"NOTES\""),
+        "{report}"
+    );
+    let part = onejoc::part::load_part(std::path::Path::new("parts/plate_dxf.toml")).unwrap();
+    // 50 x 30, plus the bulge's circular segment, less the hole and the slot.
+    let theta = 4.0 * 0.25f64.atan();
+    let r = 15.0 / (theta / 2.0).sin();
+    let expect = 1500.0 + r * r / 2.0 * (theta - theta.sin())
+        - std::f64::consts::PI * 16.0
+        - (60.0 + std::f64::consts::PI * 9.0);
+    assert!(
+        (part.area() - expect).abs() / expect < 0.01,
+        "{} vs {expect}",
+        part.area()
+    );
+    // Without the layer the notes' open line is reported, the part unchanged.
+    let out = onejoc()
+        .args(["import", "parts/plate.dxf"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&out.stderr).contains("an open chain"));
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.dxf");
+    std::fs::write(&bad, "this is not a dxf").unwrap();
+    let out = onejoc().arg("import").arg(&bad).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
 }
