@@ -128,7 +128,7 @@ pub enum Command {
         /// Folder to write the pictures to.
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
-        /// Picture format (only svg so far).
+        /// Picture format: svg, or png (rendered from the SVG at twice its size).
         #[arg(long, default_value = "svg")]
         format: String,
         #[command(flatten)]

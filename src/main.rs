@@ -282,9 +282,9 @@ fn export_cmd(
     format: &str,
     args: &PlanArgs,
 ) -> Result<(), Failure> {
-    if format != "svg" {
+    if format != "svg" && format != "png" {
         return Err(Failure::Message(format!(
-            "format {format:?} is not supported: use --format svg"
+            "format {format:?} is not supported: use --format svg or png"
         )));
     }
     let saved = match plan_arg {
@@ -321,8 +321,14 @@ fn export_cmd(
         .map_err(|e| Failure::Message(format!("{}: {e}", dir.display())))?;
     let mut written = String::new();
     for (name, svg) in onejoc::export::pictures(&part, &pf, plan.as_ref()) {
-        let path = dir.join(&name);
-        std::fs::write(&path, svg)
+        let (path, bytes) = if format == "png" {
+            let png = onejoc::export::svg_to_png(&svg)
+                .map_err(|e| Failure::Message(format!("{name}: {e}")))?;
+            (dir.join(name.replace(".svg", ".png")), png)
+        } else {
+            (dir.join(&name), svg.into_bytes())
+        };
+        std::fs::write(&path, bytes)
             .map_err(|e| Failure::Message(format!("{}: {e}", path.display())))?;
         written.push_str(&format!("wrote {}\n", path.display()));
     }

@@ -87,11 +87,43 @@ fn readme_pictures_are_current() {
             "export",
             "parts/right_triangle.toml",
             "--format",
-            "png",
+            "gif",
             "--out",
         ])
         .arg(dir.path())
         .output()
         .unwrap();
     assert_eq!(bad.status.code(), Some(1));
+    // PNG: rendered from the same SVG, at twice its size.
+    let png_dir = dir.path().join("png");
+    let out = Command::cargo_bin("onejoc")
+        .unwrap()
+        .args([
+            "export",
+            "parts/right_triangle.toml",
+            "--format",
+            "png",
+            "--out",
+        ])
+        .arg(&png_dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for name in [
+        "part.png",
+        "radius.png",
+        "push.png",
+        "diagram.png",
+        "storyboard.png",
+    ] {
+        let bytes = std::fs::read(png_dir.join(name)).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{name}");
+        // Width from the IHDR chunk: twice the SVG's 640.
+        let w = u32::from_be_bytes([bytes[16], bytes[17], bytes[18], bytes[19]]);
+        assert!(w >= 1280, "{name}: {w}");
+    }
 }
