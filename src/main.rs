@@ -109,6 +109,30 @@ fn run_planner(
     })
 }
 
+/// The saved plan (if `--plan`), and the part it or `PART` names, analysed.
+fn part_and_plan(
+    part_arg: Option<&Path>,
+    plan_arg: Option<&Path>,
+    cmd: &str,
+) -> Result<(Option<PlanFile>, onejoc::part::Part, PushFunction), Failure> {
+    let saved = match plan_arg {
+        Some(p) => Some(load_plan(p)?),
+        None => None,
+    };
+    let part_path: PathBuf = match (part_arg, &saved, plan_arg) {
+        (Some(p), _, _) => p.to_path_buf(),
+        (None, Some(f), Some(pp)) => onejoc::plan::file::part_path_of(pp, &f.part),
+        _ => {
+            return Err(Failure::Message(format!(
+                "{cmd} needs a PART (or --plan PLAN)"
+            )));
+        }
+    };
+    let part = load_part(&part_path)?;
+    let pf = push_function(&part, &part_path)?;
+    Ok((saved, part, pf))
+}
+
 #[allow(clippy::too_many_arguments)]
 fn simulate_cmd(
     part_arg: Option<&Path>,
@@ -131,21 +155,7 @@ fn simulate_cmd(
             return Err(Failure::Message(format!("{what} must be a number >= 0")));
         }
     }
-    let saved = match plan_arg {
-        Some(p) => Some(load_plan(p)?),
-        None => None,
-    };
-    let part_path: PathBuf = match (part_arg, &saved, plan_arg) {
-        (Some(p), _, _) => p.to_path_buf(),
-        (None, Some(f), Some(pp)) => onejoc::plan::file::part_path_of(pp, &f.part),
-        _ => {
-            return Err(Failure::Message(
-                "simulate needs a PART (or --plan PLAN)".into(),
-            ));
-        }
-    };
-    let part = load_part(&part_path)?;
-    let pf = push_function(&part, &part_path)?;
+    let (saved, part, pf) = part_and_plan(part_arg, plan_arg, "simulate")?;
     let (prog, machine) = match &saved {
         Some(f) => {
             f.options
@@ -287,21 +297,7 @@ fn export_cmd(
             "format {format:?} is not supported: use --format svg or png"
         )));
     }
-    let saved = match plan_arg {
-        Some(p) => Some(load_plan(p)?),
-        None => None,
-    };
-    let part_path: PathBuf = match (part_arg, &saved, plan_arg) {
-        (Some(p), _, _) => p.to_path_buf(),
-        (None, Some(f), Some(pp)) => onejoc::plan::file::part_path_of(pp, &f.part),
-        _ => {
-            return Err(Failure::Message(
-                "export needs a PART (or --plan PLAN)".into(),
-            ));
-        }
-    };
-    let part = load_part(&part_path)?;
-    let pf = push_function(&part, &part_path)?;
+    let (saved, part, pf) = part_and_plan(part_arg, plan_arg, "export")?;
     let plan = match &saved {
         Some(f) => {
             let pushes: Vec<f64> = f.stages.iter().map(|s| s.push_deg.to_radians()).collect();
