@@ -95,6 +95,21 @@ fn axes(s: &mut String, f: &Frame, ylabel: &str, ylo: f64, yhi: f64) {
     );
 }
 
+/// A stable orientation's mark: a cross of `size` at `(x, y)` in color `c`,
+/// labelled with its angle `dy` below.
+fn stable_mark(s: &mut String, x: f64, y: f64, size: f64, dy: f64, c: &str, angle_deg: f64) {
+    let h = size / 2.0;
+    let _ = writeln!(
+        s,
+        "<path d=\"M{} {}l{size} {size}M{} {}l-{size} {size}\" stroke=\"{c}\" stroke-width=\"2.5\"/><text x=\"{x:.2}\" y=\"{}\" fill=\"{c}\" text-anchor=\"middle\">{angle_deg:.1}°</text>",
+        x - h,
+        y - h,
+        x + h,
+        y - h,
+        y + dy
+    );
+}
+
 /// The part: outline, hull, center of friction, stable edges (with their
 /// orientations) and the feet of the center on them.
 pub fn part_svg(part: &Part, pf: &PushFunction) -> String {
@@ -243,16 +258,7 @@ pub fn radius_svg(part: &Part, pf: &PushFunction) -> String {
     for (j, st) in pf.stable.iter().enumerate() {
         let (x, y) = map(deg360(st.angle), st.radius);
         let c = color(pf.class_of(j));
-        let _ = writeln!(
-            s,
-            "<path d=\"M{} {}l8 8M{} {}l-8 8\" stroke=\"{c}\" stroke-width=\"2.5\"/><text x=\"{x:.2}\" y=\"{}\" fill=\"{c}\" text-anchor=\"middle\">{:.1}°</text>",
-            x - 4.0,
-            y - 4.0,
-            x + 4.0,
-            y - 4.0,
-            y + 18.0,
-            deg360(st.angle)
-        );
+        stable_mark(&mut s, x, y, 8.0, 18.0, c, deg360(st.angle));
     }
     for d in &pf.divergent {
         let (x, y) = map(deg360(d.angle), pf.radius(d.angle));
@@ -343,16 +349,7 @@ pub fn diagram_svg(part: &Part, pf: &PushFunction) -> String {
     for (j, st) in pf.stable.iter().enumerate() {
         let x = x0 + len * deg360(st.angle) / 360.0;
         let c = color(pf.class_of(j));
-        let _ = writeln!(
-            s,
-            "<path d=\"M{} {}l10 10M{} {}l-10 10\" stroke=\"{c}\" stroke-width=\"2.5\"/><text x=\"{x:.2}\" y=\"{}\" text-anchor=\"middle\" fill=\"{c}\">{:.1}°</text>",
-            x - 5.0,
-            y - 5.0,
-            x + 5.0,
-            y - 5.0,
-            y + 24.0,
-            deg360(st.angle)
-        );
+        stable_mark(&mut s, x, y, 10.0, 24.0, c, deg360(st.angle));
     }
     for d in &pf.divergent {
         let x = x0 + len * deg360(d.angle) / 360.0;

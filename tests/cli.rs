@@ -1,23 +1,17 @@
 //! The command line, run as a user would: every shipped part, every kind of
 //! bad input (exit status, message, never a panic), plans and checks.
 
+mod common;
+
 use std::path::Path;
+
+use common::part_files;
 
 use assert_cmd::Command;
 use serde_json::Value;
 
 fn onejoc() -> Command {
     Command::cargo_bin("onejoc").unwrap()
-}
-
-fn part_files() -> Vec<std::path::PathBuf> {
-    let mut v: Vec<_> = std::fs::read_dir("parts")
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    v.sort();
-    v
 }
 
 #[test]

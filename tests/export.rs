@@ -1,6 +1,8 @@
 //! Pictures: every shipped part exports well-formed SVG, the drawings carry
 //! what they claim, and the README's pictures are what the command writes.
 
+mod common;
+
 use assert_cmd::Command;
 
 fn parse(svg: &str) -> roxmltree::Document<'_> {
@@ -11,11 +13,7 @@ fn parse(svg: &str) -> roxmltree::Document<'_> {
 
 #[test]
 fn every_part_exports_well_formed_pictures() {
-    for e in std::fs::read_dir("parts").unwrap() {
-        let path = e.unwrap().path();
-        if path.extension().is_none_or(|x| x != "toml") {
-            continue;
-        }
+    for path in common::part_files() {
         let part = onejoc::part::load_part(&path).unwrap();
         let pf = onejoc::mechanics::PushFunction::from_part(&part).unwrap();
         let plan = match onejoc::plan::plan_auto(&pf, &onejoc::plan::PlanOptions::default()) {

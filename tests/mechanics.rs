@@ -11,16 +11,6 @@ use onejoc::mechanics::PushFunction;
 use onejoc::part::{Part, load_part};
 use proptest::prelude::*;
 
-fn parts() -> Vec<std::path::PathBuf> {
-    let mut v: Vec<_> = std::fs::read_dir("parts")
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    v.sort();
-    v
-}
-
 fn raw(part: &Part) -> (Vec<[f64; 2]>, [f64; 2]) {
     (
         part.outline.iter().map(|p| [p.x, p.y]).collect(),
@@ -73,7 +63,7 @@ fn agrees_with_sampling(part: &Part, pf: &PushFunction, tol: f64) -> Result<(), 
 
 #[test]
 fn shipped_parts_agree_with_sampling() {
-    for p in parts() {
+    for p in part_files() {
         let part = load_part(&p).unwrap();
         let pf = PushFunction::from_part(&part).unwrap();
         if part.name == "metastable quad" {

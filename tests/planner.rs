@@ -102,11 +102,7 @@ fn triangle_first_stage_is_a_true_shortest_first_stage() {
 
 #[test]
 fn every_shipped_plan_obeys_the_rule_and_executes_independently() {
-    for entry in std::fs::read_dir("parts").unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_none_or(|e| e != "toml") {
-            continue;
-        }
+    for path in part_files() {
         let part = load_part(&path).unwrap();
         let pf = PushFunction::from_part(&part).unwrap();
         let opts = PlanOptions::default();

@@ -95,6 +95,21 @@ impl Arcs {
     }
 }
 
+/// The largest arc length in `[from, max]` for which `ok` holds, given that
+/// `ok` only gets harder as the arc grows (`from` is taken as known).
+fn longest(from: usize, max: usize, ok: impl Fn(usize) -> bool) -> usize {
+    let (mut lo, mut hi) = (from, max);
+    while lo < hi {
+        let mid = (lo + hi).div_ceil(2);
+        if ok(mid) {
+            lo = mid;
+        } else {
+            hi = mid - 1;
+        }
+    }
+    lo
+}
+
 /// The backward layers: `layers[n][b]` is the length of the longest arc
 /// starting at class `b` that `n` stages can collapse to one orientation.
 /// Ends at the first layer with a full-length arc.
@@ -117,16 +132,7 @@ fn layers(ar: &Arcs) -> Result<Vec<Vec<usize>>, BackchainError> {
                 .map(|a| ar.preimage_width(a, prev[a]))
                 .fold(0.0, f64::max);
             for (b, nb) in next.iter_mut().enumerate() {
-                let (mut lo, mut hi) = (*nb, q);
-                while lo < hi {
-                    let mid = (lo + hi).div_ceil(2);
-                    if ar.at(b + mid - 1) - ar.at(b) < w {
-                        lo = mid;
-                    } else {
-                        hi = mid - 1;
-                    }
-                }
-                *nb = lo;
+                *nb = longest(*nb, q, |l| ar.at(b + l - 1) - ar.at(b) < w);
             }
             if next == prev {
                 return Err(BackchainError::NotOrientable);
@@ -136,16 +142,7 @@ fn layers(ar: &Arcs) -> Result<Vec<Vec<usize>>, BackchainError> {
         }
         for (b, nb) in next.iter_mut().enumerate() {
             for (a, &la) in prev.iter().enumerate() {
-                let (mut lo, mut hi) = (*nb, q);
-                while lo < hi {
-                    let mid = (lo + hi).div_ceil(2);
-                    if ar.feasible(b, mid, a, la).is_some() {
-                        lo = mid;
-                    } else {
-                        hi = mid - 1;
-                    }
-                }
-                *nb = lo;
+                *nb = longest(*nb, q, |l| ar.feasible(b, l, a, la).is_some());
             }
         }
         if next == prev {

@@ -6,6 +6,17 @@ use std::f64::consts::TAU;
 
 use proptest::prelude::*;
 
+/// Every part file in `parts/`, sorted.
+pub fn part_files() -> Vec<std::path::PathBuf> {
+    let mut v: Vec<_> = std::fs::read_dir("parts")
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    v.sort();
+    v
+}
+
 /// `r(theta)` straight from the definition over raw vertices.
 pub fn radius(verts: &[[f64; 2]], c: [f64; 2], theta: f64) -> f64 {
     let (s, co) = theta.sin_cos();
