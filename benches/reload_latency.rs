@@ -7,7 +7,8 @@ use std::time::{Duration, Instant};
 
 use onejoc::part::samples::wobbly_circle;
 use onejoc::plan::PlanOptions;
-use onejoc::tui::app::App;
+use onejoc::tui::app::{App, Effect, Init, Msg};
+use onejoc::tui::jobs::{Cancel, Job};
 use onejoc::tui::view;
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
@@ -41,10 +42,14 @@ fn main() {
             };
             std::fs::write(&path, &first).unwrap();
             let part = onejoc::part::load_part(&path).unwrap();
-            let mut app = App::new(part, Some(path.clone()), PlanOptions::default(), None).unwrap();
-            app.part_text = Some(first);
+            let mut app =
+                onejoc::tui::open(Init::new(part, Some(path.clone()), PlanOptions::default()))
+                    .unwrap();
+            assert_eq!(app.part_text.as_deref(), Some(first.as_str()));
             let (tx, rx) = mpsc::channel();
-            let _w = onejoc::watch::watch_files(Some(path.clone()), None, false, tx);
+            let _w = onejoc::watch::watch_files(Some(path.clone()), None, false, move |e| {
+                tx.send(onejoc::tui::app::Msg::of_watch(e)).is_ok()
+            });
             let Ok(mut term) = Terminal::new(TestBackend::new(200, 60));
             std::thread::sleep(Duration::from_millis(100));
             let mut lat = Vec::new();
@@ -72,9 +77,12 @@ fn main() {
                 }
                 let t0 = Instant::now();
                 let deadline = t0 + Duration::from_secs(5);
-                while app.part.name != want && Instant::now() < deadline {
+                // The new part's plan on screen: the planning job is run
+                // here, as the runner's worker would (the stable-push
+                // analysis that follows it is not waited for).
+                while (app.part.name != want || app.planning) && Instant::now() < deadline {
                     if let Ok(m) = rx.recv_timeout(Duration::from_millis(100)) {
-                        app.update(m);
+                        plan_now(&mut app, m);
                     }
                 }
                 term.draw(|f| view(&app, f)).unwrap();
@@ -82,7 +90,7 @@ fn main() {
                 // Let the burst end before the next save.
                 std::thread::sleep(Duration::from_millis(60));
                 while let Ok(m) = rx.try_recv() {
-                    app.update(m);
+                    plan_now(&mut app, m);
                 }
             }
             let reloads = app.reloads;
@@ -93,6 +101,16 @@ fn main() {
                 pct(&mut lat, 0.95).as_secs_f64() * 1e3,
                 pct(&mut lat, 1.0).as_secs_f64() * 1e3
             );
+        }
+    }
+}
+
+/// Update `app` with `m`, running a planning job it asks for at once.
+fn plan_now(app: &mut App, m: Msg) {
+    for e in app.update(m) {
+        if let Effect::Spawn(job @ Job::Plan(_)) = e {
+            let back = job.run(&Cancel::default());
+            app.update(back);
         }
     }
 }

@@ -18,12 +18,12 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::Point2;
+use onejoc::machine::Machine;
 use onejoc::mechanics::PushFunction;
 use onejoc::mechanics::stable_push::PushConfig;
 use onejoc::part::Part;
 use onejoc::plan::{PlanOptions, PlanOutcome, plan_auto};
-use onejoc::sim::Machine;
-use onejoc::sim::stability::{PushStage, analyze, top_belt_speed};
+use onejoc::stability::{PushStage, analyze, top_belt_speed};
 
 /// The `comb` part (module docs).
 fn comb() -> Vec<[f64; 2]> {

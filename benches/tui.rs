@@ -7,8 +7,9 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use onejoc::part::Part;
 use onejoc::part::samples::{jittered_ngon, ridged_d_part};
 use onejoc::plan::PlanOptions;
-use onejoc::tui::app::App;
+use onejoc::tui::app::{App, Init, Msg};
 use onejoc::tui::view;
+use onejoc::tui::{open, send};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 
@@ -17,15 +18,15 @@ fn frame(c: &mut Criterion) {
     let mut app = (1..200)
         .find_map(|seed| {
             let part = Part::new("D 1000", &ridged_d_part(1000, 8, seed), None).ok()?;
-            let app = App::new(part, None, PlanOptions::default(), None).ok()?;
-            (app.plan.stages.len() >= 3).then_some(app)
+            let app = open(Init::new(part, None, PlanOptions::default())).ok()?;
+            (app.shown.as_ref()?.trace.stages.len() >= 3).then_some(app)
         })
         .unwrap();
-    app.size = (200, 60);
+    send(&mut app, Msg::Resize(200, 60));
     eprintln!(
         "1000-vertex part: {} stable edges, {} steps",
         app.pf.stable.len(),
-        app.steps.len()
+        app.steps().len()
     );
     let Ok(mut term) = Terminal::new(TestBackend::new(200, 60));
     c.bench_function("tui/frame_1000_vertices_200x60", |b| {
@@ -33,32 +34,41 @@ fn frame(c: &mut Criterion) {
             term.draw(|f| view(black_box(&app), f)).unwrap();
         })
     });
-    app.step = app.steps.len() / 2;
-    app.phase = 0.5;
+    let step = app.steps().len() / 2;
+    send(&mut app, Msg::Seek { step, phase: 0.5 });
     c.bench_function("tui/frame_1000_vertices_200x60_mid_step", |b| {
         b.iter(|| {
             term.draw(|f| view(black_box(&app), f)).unwrap();
         })
     });
     // A plan of 20+ stages (minimum range 0, backchaining).
-    let mut long = App::new(
+    let mut long = open(Init::new(
         Part::new("24-gon", &jittered_ngon(24, 40.0, 0.5, 1), None).unwrap(),
         None,
         PlanOptions {
             min_range_deg: 0.0,
             ..PlanOptions::default()
         },
-        None,
-    )
+    ))
     .unwrap();
-    eprintln!("24-gon: {} stages", long.plan.stages.len());
-    long.step = long.steps.len() / 2;
+    send(&mut long, Msg::Resize(200, 60));
+    eprintln!(
+        "24-gon: {} stages",
+        long.shown.as_ref().map_or(0, |s| s.trace.stages.len())
+    );
+    let step = long.steps().len() / 2;
+    send(&mut long, Msg::Seek { step, phase: 1.0 });
     c.bench_function("tui/frame_20plus_stages_200x60", |b| {
         b.iter(|| {
             term.draw(|f| view(black_box(&long), f)).unwrap();
         })
     });
-    let tri = App::new(onejoc::default_part(), None, PlanOptions::default(), None).unwrap();
+    let tri: App = open(Init::new(
+        onejoc::default_part(),
+        None,
+        PlanOptions::default(),
+    ))
+    .unwrap();
     c.bench_function("tui/frame_default_part_120x40", |b| {
         let Ok(mut t) = Terminal::new(TestBackend::new(120, 40));
         b.iter(|| {

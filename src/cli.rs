@@ -269,21 +269,21 @@ impl PlanArgs {
             min_range_deg: self.min_range,
             tilt_cap_deg: self.tilt_cap,
             max_states: self.max_states.max(1),
-            machine: self.machine_over(&onejoc::sim::Machine::default()),
+            machine: self.machine_over(&onejoc::machine::Machine::default()),
             center_radius: self.center_radius.unwrap_or(0.0),
         }
     }
 
     /// `base` with the machine flags given on the command line in place of
     /// its own: the machine a saved plan runs on with `--plan`.
-    pub fn machine_over(&self, base: &onejoc::sim::Machine) -> onejoc::sim::Machine {
-        onejoc::sim::Machine {
+    pub fn machine_over(&self, base: &onejoc::machine::Machine) -> onejoc::machine::Machine {
+        onejoc::machine::Machine {
             belt_speed: self.belt_speed.unwrap_or(base.belt_speed),
             push_speed_deg: self.push_speed.unwrap_or(base.push_speed_deg),
             tilt_speed_deg: self.tilt_speed.unwrap_or(base.tilt_speed_deg),
             fence_length: self.fence_length.unwrap_or(base.fence_length),
             pivot: match self.rolling_pivot {
-                Some(radius) => onejoc::sim::Pivot::Rolling { radius },
+                Some(radius) => onejoc::machine::Pivot::Rolling { radius },
                 None => base.pivot,
             },
             ..base.clone()

@@ -5,13 +5,15 @@
 //! [`mechanics::PushFunction`] -> plan -> frame.
 
 pub mod angle;
-pub mod export;
-pub mod import;
+pub mod diag;
+pub mod geom;
+pub mod machine;
 pub mod mechanics;
+pub mod out;
 pub mod part;
 pub mod plan;
-pub mod report;
 pub mod sim;
+pub mod stability;
 pub mod tui;
 pub mod watch;
 

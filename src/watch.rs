@@ -7,14 +7,20 @@
 //! save produces a burst of events; they are coalesced: the file is read once
 //! the directory has been quiet for [`DEBOUNCE`] (or [`MAX_DELAY`] into a
 //! continuous burst), so one save gives one reload.
+//!
+//! Only changes of content are reported: access events (a `cat`, a `diff`,
+//! the watcher's own read) are ignored, and a file read with the same bytes
+//! as last time is not a change. The watcher knows nothing of the dashboard:
+//! it reports [`WatchEvent`]s to a sink, which the dashboard maps to its own
+//! messages.
 
 use std::path::{Path, PathBuf};
-use std::sync::mpsc::{self, RecvTimeoutError, Sender};
+use std::sync::mpsc::{self, RecvTimeoutError};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 use notify::{Config, PollWatcher, RecommendedWatcher, RecursiveMode, Watcher};
 
-use crate::tui::app::Msg;
+use notify::EventKind;
 
 /// Quiet time that ends a burst of events (see BENCHMARKS.md for why).
 pub const DEBOUNCE: Duration = Duration::from_millis(30);
@@ -30,6 +36,26 @@ pub enum FileEvent {
     Changed(String),
     /// It cannot be read (deleted, renamed away, unreadable): why.
     Missing(String),
+}
+
+/// Which of the dashboard's files an event is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Watched {
+    /// The part file.
+    Part,
+    /// The plan file being debugged.
+    Plan,
+}
+
+/// A change of one watched file, as the sink receives it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WatchEvent {
+    /// Which file.
+    pub file: Watched,
+    /// What it now holds.
+    pub event: FileEvent,
+    /// Wall-clock time of the read, `HH:MM:SS`.
+    pub at: String,
 }
 
 /// A running watch; dropping it stops watching.
@@ -78,6 +104,7 @@ pub fn watch_file(
     let (tx, rx) = mpsc::channel::<()>();
     let handler = move |res: notify::Result<notify::Event>| {
         if let Ok(ev) = res
+            && !matches!(ev.kind, EventKind::Access(_))
             && ev
                 .paths
                 .iter()
@@ -96,6 +123,9 @@ pub fn watch_file(
     };
     watcher.watch(&dir, RecursiveMode::NonRecursive)?;
     std::thread::spawn(move || {
+        // What the sink was last told: a burst that leaves the bytes as
+        // they were (a touch, a save without changes) is not reported.
+        let mut last: Option<FileEvent> = Some(read(&path));
         while rx.recv().is_ok() {
             let start = Instant::now();
             loop {
@@ -105,7 +135,12 @@ pub fn watch_file(
                     Err(RecvTimeoutError::Disconnected) => return,
                 }
             }
-            if !sink(read(&path)) {
+            let now = read(&path);
+            if last.as_ref() == Some(&now) {
+                continue;
+            }
+            last = Some(now.clone());
+            if !sink(now) {
                 return;
             }
         }
@@ -113,47 +148,34 @@ pub fn watch_file(
     Ok(WatchHandle { _watcher: watcher })
 }
 
-/// Watch the dashboard's part and plan files, feeding the app's channel.
+/// Watch the dashboard's part and plan files, calling `sink` with each
+/// change (it returns `false` to stop). A watch that cannot start is
+/// reported to the sink as the file missing, with why.
 pub fn watch_files(
     part: Option<PathBuf>,
     plan: Option<PathBuf>,
     poll: bool,
-    tx: Sender<Msg>,
+    sink: impl Fn(WatchEvent) -> bool + Clone + Send + 'static,
 ) -> Vec<WatchHandle> {
     let mut handles = Vec::new();
-    if let Some(p) = part {
-        let t = tx.clone();
-        let shown = p.display().to_string();
-        match watch_file(&p, poll, move |e| {
-            t.send(match e {
-                FileEvent::Changed(text) => Msg::PartText {
-                    text,
-                    at: clock_hms(),
-                },
-                FileEvent::Missing(why) => Msg::PartMissing { why },
+    for (file, path) in [(Watched::Part, part), (Watched::Plan, plan)] {
+        let Some(p) = path else { continue };
+        let s = sink.clone();
+        match watch_file(&p, poll, move |event| {
+            s(WatchEvent {
+                file,
+                event,
+                at: clock_hms(),
             })
-            .is_ok()
         }) {
             Ok(h) => handles.push(h),
             Err(e) => {
-                let _ = tx.send(Msg::PartMissing {
-                    why: format!("cannot watch {shown}: {e}"),
+                sink(WatchEvent {
+                    file,
+                    event: FileEvent::Missing(format!("cannot watch {}: {e}", p.display())),
+                    at: clock_hms(),
                 });
             }
-        }
-    }
-    if let Some(p) = plan {
-        let t = tx.clone();
-        if let Ok(h) = watch_file(&p, poll, move |e| match e {
-            FileEvent::Changed(text) => t
-                .send(Msg::PlanText {
-                    text,
-                    at: clock_hms(),
-                })
-                .is_ok(),
-            FileEvent::Missing(_) => true,
-        }) {
-            handles.push(h);
         }
     }
     handles

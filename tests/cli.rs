@@ -401,7 +401,8 @@ fn render_rejects_bad_arguments() {
         vec!["render", "parts/right_triangle.toml", "--step", "0"],
         vec!["render", "parts/right_triangle.toml", "--step", "99"],
         vec!["render", "parts/right_triangle.toml", "--phase", "2"],
-        vec!["render"],
+        vec!["render", "parts/right_triangle.toml", "--push-view", "4"],
+        vec!["render", "parts/square.toml", "--push-view"],
     ] {
         let out = onejoc().args(&args).output().unwrap();
         assert_eq!(out.status.code(), Some(1), "{args:?}");
@@ -414,6 +415,25 @@ fn render_rejects_bad_arguments() {
             .unwrap();
         assert_eq!(out.status.code(), Some(2), "{size}");
     }
+    // Without a PART it renders the bundled part, as the dashboard opens it.
+    let bundled = stdout_of(onejoc().args(["render"]).output().unwrap());
+    let named = stdout_of(
+        onejoc()
+            .args(["render", "parts/right_triangle.toml"])
+            .output()
+            .unwrap(),
+    );
+    let text = String::from_utf8_lossy(&bundled);
+    assert!(text.contains("right triangle — (bundled)"), "{text}");
+    // The same frame but for the file name in the status bar.
+    let strip = |b: &[u8]| {
+        String::from_utf8_lossy(b)
+            .lines()
+            .take(39)
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(strip(&bundled), strip(&named));
 }
 
 #[test]
@@ -608,7 +628,7 @@ fn plan_writes_a_fence_trajectory() {
     // 100 Hz at 30°/s: within 0.3° of the commanded peak.
     assert!((max - 70.453).abs() < 0.31, "reaches the first push: {max}");
     assert!((min + 45.0).abs() < 1e-6, "tilts to -45° (CW): {min}");
-    assert!(rows.iter().any(|r| r[3] == "stage 2 push"));
+    assert!(rows.iter().any(|r| r[3] == "stage 2: push"));
     assert!(rows.first().unwrap()[1].parse::<f64>().unwrap() == 0.0);
     assert!(
         rows.last().unwrap()[1].parse::<f64>().unwrap().abs() < 1e-9,
@@ -632,6 +652,9 @@ fn plan_writes_a_fence_trajectory() {
         .sum();
     assert!((total - sum).abs() < 1e-6);
     assert!((p["cycle"]["parts_per_minute"].as_f64().unwrap() - 60.0 / total).abs() < 1e-6);
+    // The trajectory is the same program: it ends at the cycle time.
+    let last: f64 = rows.last().unwrap()[0].parse().unwrap();
+    assert!((last - total).abs() < 1e-3, "{last} vs {total}");
 }
 
 #[test]

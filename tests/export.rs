@@ -21,7 +21,28 @@ fn every_part_exports_well_formed_pictures() {
             onejoc::plan::PlanOutcome::Plan(p) => Some(p),
             _ => None,
         };
-        let pics = onejoc::export::pictures(&part, &pf, plan.as_ref());
+        let trace = plan.as_ref().map(|p| {
+            onejoc::plan::replay::replay(
+                &pf,
+                &onejoc::plan::replay::Commands::of_plan(p),
+                p.options.push_range_deg,
+                None,
+            )
+        });
+        let m = onejoc::machine::Machine::default();
+        let limiting = trace.as_ref().and_then(|t| {
+            let stages = onejoc::stability::PushStage::of_trace(&pf, t);
+            onejoc::stability::limiting_push(&part, &pf, &stages, &m, None, (20, 10), None)
+        });
+        let pics = onejoc::out::export::pictures(
+            &part,
+            &pf,
+            trace.as_ref().map(|t| onejoc::out::export::PlanPictures {
+                trace: t,
+                limiting: limiting.as_ref(),
+                machine: &m,
+            }),
+        );
         let pushes = plan.as_ref().is_some_and(|p| !p.stages.is_empty());
         assert_eq!(pics.len(), 4 + plan.is_some() as usize + pushes as usize);
         for (name, svg) in &pics {
@@ -131,15 +152,31 @@ fn the_stable_push_picture_shows_the_limiting_push() {
     else {
         panic!()
     };
-    let svg = onejoc::export::stable_push_svg(&part, &pf, &p).unwrap();
-    let doc = parse(&svg);
-    // Its title names the plan's top belt speed.
-    let st = onejoc::sim::stability::analyze(
+    let m = &p.options.machine;
+    let trace = onejoc::plan::replay::replay(
+        &pf,
+        &onejoc::plan::replay::Commands::of_plan(&p),
+        p.options.push_range_deg,
+        None,
+    );
+    let stages = onejoc::stability::PushStage::of_trace(&pf, &trace);
+    // The plan's top belt speed from the full analysis.
+    let st = onejoc::stability::analyze(&part, &pf, &stages, m);
+    let lim = onejoc::stability::limiting_push(
         &part,
         &pf,
-        &onejoc::sim::stability::PushStage::of_plan(&pf, &p),
-        &p.options.machine,
-    );
+        &stages,
+        m,
+        st.top_belt_speed,
+        (136, 68),
+        Some(2.0),
+    )
+    .unwrap();
+    // The limiting push is one the machine's speed does not hold.
+    assert!(lim.picture.exit.is_some());
+    let svg = onejoc::out::export::stable_push_svg(&part, &lim, m);
+    let doc = parse(&svg);
+    // Its title names the plan's top belt speed.
     let top = format!("top belt speed {:.2} mm/s", st.top_belt_speed.unwrap());
     assert!(svg.contains(&top), "{top}");
     // V_stable cells of both kinds, and dashed segments where the machine's
@@ -161,5 +198,15 @@ fn the_stable_push_picture_shows_the_limiting_push() {
     else {
         panic!()
     };
-    assert!(onejoc::export::stable_push_svg(&sq, &spf, &sp).is_none());
+    let strace = onejoc::plan::replay::replay(
+        &spf,
+        &onejoc::plan::replay::Commands::of_plan(&sp),
+        sp.options.push_range_deg,
+        None,
+    );
+    let stages = onejoc::stability::PushStage::of_trace(&spf, &strace);
+    assert!(stages.is_empty());
+    assert!(
+        onejoc::stability::limiting_push(&sq, &spf, &stages, m, None, (20, 10), None).is_none()
+    );
 }

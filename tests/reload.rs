@@ -8,7 +8,8 @@ use std::time::{Duration, Instant};
 
 use onejoc::part::load_part;
 use onejoc::plan::PlanOptions;
-use onejoc::tui::app::{App, Msg};
+use onejoc::tui::app::{App, Init, Msg};
+use onejoc::tui::{open, send};
 use onejoc::watch::{WatchHandle, watch_files};
 
 const TRI: &str = "name = \"tri\"\nvertices = [[0, 0], [60, 0], [0, 30]]\n";
@@ -30,10 +31,12 @@ fn rig(poll: bool) -> Rig {
     let path = dir.path().join("part.toml");
     std::fs::write(&path, TRI).unwrap();
     let part = load_part(&path).unwrap();
-    let mut app = App::new(part, Some(path.clone()), PlanOptions::default(), None).unwrap();
-    app.part_text = Some(TRI.to_string());
+    let app = open(Init::new(part, Some(path.clone()), PlanOptions::default())).unwrap();
+    assert_eq!(app.part_text.as_deref(), Some(TRI));
     let (tx, rx) = mpsc::channel();
-    let watch = watch_files(Some(path.clone()), None, poll, tx);
+    let watch = watch_files(Some(path.clone()), None, poll, move |e| {
+        tx.send(Msg::of_watch(e)).is_ok()
+    });
     assert_eq!(watch.len(), 1);
     // Let the watcher settle before the first edit.
     std::thread::sleep(Duration::from_millis(if poll { 400 } else { 50 }));
@@ -56,7 +59,7 @@ impl Rig {
                 return false;
             }
             if let Ok(m) = self.rx.recv_timeout(left.min(Duration::from_millis(50))) {
-                self.app.update(m);
+                send(&mut self.app, m);
             }
         }
         true
@@ -69,7 +72,7 @@ impl Rig {
             .rx
             .recv_timeout(end.saturating_duration_since(Instant::now()))
         {
-            self.app.update(m);
+            send(&mut self.app, m);
         }
     }
 }
@@ -177,7 +180,7 @@ fn truncated_then_fixed() {
 #[test]
 fn deleted_and_never_recreated() {
     let mut r = rig(false);
-    let steps = r.app.steps.len();
+    let steps = r.app.steps().len();
     std::fs::remove_file(&r.path).unwrap();
     assert!(r.wait(T, |a| {
         a.error
@@ -186,7 +189,7 @@ fn deleted_and_never_recreated() {
     }));
     r.settle(Duration::from_millis(300));
     assert_eq!(r.app.part.name, "tri");
-    assert_eq!(r.app.steps.len(), steps, "the plan stays on screen");
+    assert_eq!(r.app.steps().len(), steps, "the plan stays on screen");
     assert!(onejoc::tui::render_text(&r.app, 120, 40).contains("waiting for"));
 }
 
@@ -217,16 +220,15 @@ fn a_watched_plan_file_reloads_too() {
     std::fs::write(&plan_path, &text).unwrap();
     let file = onejoc::plan::file::PlanFile::from_toml(&text).unwrap();
     let part = load_part(&part_path).unwrap();
-    let mut app = App::new(
-        part,
-        Some(part_path.clone()),
-        file.options.clone(),
-        Some((plan_path.clone(), file)),
-    )
-    .unwrap();
-    assert!(app.plan.flagged.is_none());
+    let mut i = Init::new(part, Some(part_path.clone()), file.options.clone());
+    i.saved = Some((plan_path.clone(), file));
+    let mut app = open(i).unwrap();
+    let broken = |a: &App| a.shown.as_ref().unwrap().trace.verdict.broken().is_some();
+    assert!(!broken(&app));
     let (tx, rx) = mpsc::channel();
-    let _w = watch_files(Some(part_path), Some(plan_path.clone()), false, tx);
+    let _w = watch_files(Some(part_path), Some(plan_path.clone()), false, move |e| {
+        tx.send(Msg::of_watch(e)).is_ok()
+    });
     std::thread::sleep(Duration::from_millis(50));
     // Drop the second stage: the replayed plan now breaks at stage 1.
     let cut = text.find("[[stages]]").unwrap();
@@ -235,23 +237,20 @@ fn a_watched_plan_file_reloads_too() {
     let edited = format!("{}{}", &text[..second], &text[fin..]);
     std::fs::write(&plan_path, edited).unwrap();
     let end = Instant::now() + T;
-    while app.plan.flagged.is_none() && Instant::now() < end {
+    while !broken(&app) && Instant::now() < end {
         if let Ok(m) = rx.recv_timeout(Duration::from_millis(50)) {
-            app.update(m);
+            send(&mut app, m);
         }
     }
-    assert!(
-        app.plan.flagged.is_some(),
-        "the edited plan is replayed and flagged"
-    );
+    assert!(broken(&app), "the edited plan is replayed and flagged");
     // A broken plan file keeps the last good plan and shows the error.
     std::fs::write(&plan_path, "stages = [").unwrap();
     let end = Instant::now() + T;
     while app.error.is_none() && Instant::now() < end {
         if let Ok(m) = rx.recv_timeout(Duration::from_millis(50)) {
-            app.update(m);
+            send(&mut app, m);
         }
     }
     assert!(app.error.as_deref().unwrap().starts_with("error: "));
-    assert_eq!(app.plan.stages.len(), 1);
+    assert_eq!(app.shown.as_ref().unwrap().trace.stages.len(), 1);
 }

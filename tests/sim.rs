@@ -131,20 +131,21 @@ fn cycle_time_of_the_triangle_by_hand() {
     let (part, pf, file) = saved("right_triangle");
     let m = Machine::default(); // belt 20 mm/s, pushes 30°/s, tilts 6°/s
     let prog = Program::of_file(&part, &pf, &file, &m);
-    let times = prog.step_times(&part, &m);
+    let times = prog.step_times();
     let get = |name: &str| times.iter().find(|s| s.step == name).unwrap().seconds;
     // Pushes and releases: |alpha| / 30°/s.
     assert!((get("stage 1: push") - file.stages[0].push_deg.abs() / 30.0).abs() < 1e-9);
     assert!((get("stage 2: release") - file.stages[1].push_deg.abs() / 30.0).abs() < 1e-9);
     assert!((get("stage 1: push") - 70.453070557 / 30.0).abs() < 1e-6); // 2.348 s
-    // A 45° tilt: 7.5 s up, 7.5 s down, and a slide bounded by the whole
-    // fence: L = 8 * |(60,0) - (20,10)| = 329.848 mm; during the ramp the
-    // part covers v (1 - cos 45°) / (6°/s) = 55.94 mm in 7.5 s, the rest at
-    // v sin 45° = 14.142 mm/s: 19.368 s. Total 41.868 s.
+    // A 45° tilt: 7.5 s up, held until a slide along the whole fence
+    // reaches the stop, 7.5 s down. L = 8 * |(60,0) - (20,10)| = 329.848
+    // mm; the part slides from the start of the tilt: during the ramp it
+    // covers v (1 - cos 45°) / (6°/s) = 55.94 mm in 7.5 s, the rest at
+    // v sin 45° = 14.142 mm/s in 19.368 s. Total 7.5 + 19.368 + 7.5 s.
     let l = 8.0 * (40.0f64 * 40.0 + 100.0).sqrt();
     let ramp = 20.0 * (1.0 - rad(45.0).cos()) / rad(6.0);
-    let by_hand = 15.0 + 7.5 + (l - ramp) / (20.0 * rad(45.0).sin());
-    assert!((by_hand - 41.868).abs() < 1e-3);
+    let by_hand = 7.5 + (l - ramp) / (20.0 * rad(45.0).sin()) + 7.5;
+    assert!((by_hand - 34.368).abs() < 1e-3);
     assert!((get("stage 1: tilt") - by_hand).abs() < 1e-9);
     assert!((get("final tilt") - by_hand).abs() < 1e-9);
     // Catches are bounds (worst-case rho), and the total adds the steps.
@@ -161,8 +162,14 @@ fn cycle_time_of_the_triangle_by_hand() {
             .all(|s| !s.bound)
     );
     let total: f64 = times.iter().map(|s| s.seconds).sum();
+    // The machine runs the program: a noise-free trial takes just that.
     let rep = trials(&part, &pf, &prog, &m, Noise::default(), 200, 5);
-    assert!(rep.mean_time_s < total, "real runs finish within the bound");
+    assert_eq!(rep.successes, 200);
+    assert!(
+        (rep.mean_time_s - total).abs() < 1e-6,
+        "{} vs {total}",
+        rep.mean_time_s
+    );
 }
 
 #[test]
@@ -373,12 +380,12 @@ fn a_plan_for_a_center_radius_survives_centers_anywhere_in_the_disk() {
 
 #[test]
 fn below_the_top_belt_speed_every_saved_plan_survives_the_push_check() {
-    use onejoc::sim::stability::{PushStage, top_belt_speed};
+    use onejoc::stability::top_belt_speed;
     let mut limited = 0;
     for (name, part, pf, file) in saved_all() {
         let m = &file.options.machine;
         let prog = Program::of_file(&part, &pf, &file, m);
-        let stages = PushStage::of_program(&prog);
+        let stages = prog.push_stages();
         let Some(top) = top_belt_speed(&part, &pf, &stages, m) else {
             continue;
         };
@@ -425,15 +432,15 @@ fn a_trial_with_a_moved_center_is_checked_on_its_own_part() {
     // stable; a part whose true center is off by a few mm has its own
     // V_stable, and its trials are checked against that.
     use onejoc::part::samples::Lcg;
-    use onejoc::sim::stability::{PushStage, analyze, top_belt_speed};
     use onejoc::sim::{Failure, start_range};
+    use onejoc::stability::{PushStage, analyze, top_belt_speed};
     let (part, pf, file) = saved("right_triangle");
     let m0 = Machine {
         // The physical fence, whatever the true center.
         fence_length: file.options.machine.fence_len(&part),
         ..file.options.machine.clone()
     };
-    let stages = PushStage::of_program(&Program::of_file(&part, &pf, &file, &m0));
+    let stages = Program::of_file(&part, &pf, &file, &m0).push_stages();
     let top = top_belt_speed(&part, &pf, &stages, &m0).unwrap();
     let m = Machine {
         belt_speed: 0.97 * top,

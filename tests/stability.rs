@@ -6,14 +6,14 @@
 mod common;
 
 use nalgebra::{Point2, Rotation2, Vector2};
+use onejoc::machine::Pivot;
 use onejoc::mechanics::PushFunction;
 use onejoc::mechanics::lp::{max_centered_mean, max_centered_mean_brute};
 use onejoc::mechanics::stable_push::PushConfig;
 use onejoc::mechanics::tilt::Stop;
 use onejoc::part::Part;
 use onejoc::part::samples::{Lcg, jittered_ngon};
-use onejoc::sim::Pivot;
-use onejoc::sim::stability::{Rig, exit_angle, push_angles, shortest_fence, top_k};
+use onejoc::stability::{Rig, exit_angle, push_angles, shortest_fence, top_k};
 
 fn load(name: &str) -> (Part, PushFunction) {
     let part =
@@ -504,7 +504,7 @@ fn with_the_belt_stopped_a_long_enough_fence_makes_every_push_stable() {
 
 #[test]
 fn the_plan_top_speed_is_the_least_over_its_stages() {
-    use onejoc::sim::stability::{PushStage, analyze, top_belt_speed};
+    use onejoc::stability::{PushStage, analyze, top_belt_speed};
     for name in ["right_triangle", "l_bracket", "goldberg_quad"] {
         let (part, pf) = load(name);
         let onejoc::plan::PlanOutcome::Plan(p) = onejoc::plan::plan_auto(&pf, &Default::default())
@@ -512,7 +512,7 @@ fn the_plan_top_speed_is_the_least_over_its_stages() {
             panic!()
         };
         let stages = PushStage::of_plan(&pf, &p);
-        let m = onejoc::sim::Machine::default();
+        let m = onejoc::machine::Machine::default();
         let a = analyze(&part, &pf, &stages, &m);
         let least = a
             .stages
@@ -531,7 +531,7 @@ fn the_plan_top_speed_is_the_least_over_its_stages() {
                 &part,
                 &pf,
                 &stages,
-                &onejoc::sim::Machine {
+                &onejoc::machine::Machine {
                     belt_speed: v,
                     ..m.clone()
                 },
@@ -548,7 +548,7 @@ fn the_plan_top_speed_is_the_least_over_its_stages() {
             &part,
             &pf,
             &stages,
-            &onejoc::sim::Machine {
+            &onejoc::machine::Machine {
                 belt_speed: 0.99 * least,
                 fence_length: l * 1.0001,
                 ..m.clone()
@@ -624,7 +624,7 @@ proptest::proptest! {
 /// The part proptest found (CI, 2026-12-14): on a short fence with a
 /// rolling pivot, a stopped belt turns the part about a point under it,
 /// while the machine's belt holds it to the fence.
-fn short_fence_case() -> (Part, PushFunction, onejoc::sim::Machine) {
+fn short_fence_case() -> (Part, PushFunction, onejoc::machine::Machine) {
     let v = [
         [51.59626768754456, 4.459013089752963],
         [11.907541720513484, 55.510247357168204],
@@ -637,7 +637,7 @@ fn short_fence_case() -> (Part, PushFunction, onejoc::sim::Machine) {
     let part = Part::new("p", &v, None).unwrap();
     let pf = PushFunction::from_part(&part).unwrap();
     let r = part.max_radius();
-    let m = onejoc::sim::Machine {
+    let m = onejoc::machine::Machine {
         belt_speed: 3.6683701227101952,
         push_speed_deg: 3.312378766719713,
         fence_length: 5.587739917120666 * r,
@@ -651,13 +651,13 @@ fn short_fence_case() -> (Part, PushFunction, onejoc::sim::Machine) {
 
 #[test]
 fn on_a_short_fence_the_stable_belt_speeds_start_above_zero() {
-    use onejoc::sim::stability::{PushCase, analyze, stable_band};
+    use onejoc::stability::{PushCase, analyze, stable_band};
     let (part, pf, m) = short_fence_case();
     let onejoc::plan::PlanOutcome::Plan(p) = onejoc::plan::plan_auto(&pf, &Default::default())
     else {
         panic!()
     };
-    let stages = onejoc::sim::stability::PushStage::of_plan(&pf, &p);
+    let stages = onejoc::stability::PushStage::of_plan(&pf, &p);
     let a = analyze(&part, &pf, &stages, &m);
     let rig = Rig::of(&m, &part);
     let omega = m.push_speed_deg.to_radians();
@@ -719,7 +719,7 @@ fn the_stable_band_matches_a_plain_scan_of_the_belt_speed() {
     // speeds can make a band away from zero (or none at all): the search's
     // band against the runs of stable speeds of a fine scan of k (the run
     // holding the machine's speed when it is stable, else the highest).
-    use onejoc::sim::stability::{PushCase, SCAN_RATIO, stable_band};
+    use onejoc::stability::{PushCase, SCAN_RATIO, stable_band};
     let mut g = Lcg::new(2026);
     let (mut lifted, mut from_zero, mut none) = (0, 0, 0);
     for seed in 0..8 {
@@ -847,14 +847,14 @@ proptest::proptest! {
         belt in 0.01f64..100.0,
         push_speed in 1.0f64..120.0,
     ) {
-        use onejoc::sim::stability::{PushStage, analyze};
+        use onejoc::stability::{PushStage, analyze};
         let Ok(part) = Part::new("p", &v, None) else { return Ok(()) };
         let Ok(pf) = PushFunction::from_part(&part) else { return Ok(()) };
         let onejoc::plan::PlanOutcome::Plan(p) = onejoc::plan::plan_auto(&pf, &Default::default()) else {
             return Ok(());
         };
         let r = part.max_radius();
-        let m = onejoc::sim::Machine {
+        let m = onejoc::machine::Machine {
             belt_speed: belt,
             push_speed_deg: push_speed,
             fence_length: fence * r,
@@ -896,7 +896,7 @@ proptest::proptest! {
             proptest::prop_assert!(a.least_belt_speed <= belt * (1.0 + 1e-4));
         }
         // The fast plan-level search gives the report's band.
-        let (least, top) = onejoc::sim::stability::belt_speed_band(&part, &pf, &PushStage::of_plan(&pf, &p), &m);
+        let (least, top) = onejoc::stability::belt_speed_band(&part, &pf, &PushStage::of_plan(&pf, &p), &m);
         let scale = belt.max(a.top_belt_speed.unwrap_or(0.0));
         proptest::prop_assert!((least - a.least_belt_speed).abs() <= 1e-5 * scale, "{} vs {}", least, a.least_belt_speed);
         match (top, a.top_belt_speed) {

@@ -7,7 +7,7 @@ use nalgebra::{Point2, Vector2};
 use thiserror::Error;
 
 use crate::angle::{self, ANGLE_TOL};
-use crate::mechanics::hull::convex_hull;
+use crate::geom::convex_hull;
 use crate::part::Part;
 
 /// A hull edge is metastable when the foot of the perpendicular from the
@@ -91,7 +91,7 @@ pub enum PushOutcome {
 
 /// The push function of a part and everything derived from its radius
 /// function.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct PushFunction {
     /// Convex hull, CCW.
     pub hull: Vec<Point2<f64>>,
@@ -358,6 +358,21 @@ impl PushFunction {
             PushOutcome::Stable(i) => Some(i),
             PushOutcome::Divergent(_) => None,
         }
+    }
+
+    /// The width of stable edge `j`'s basin, radians.
+    pub fn basin_width(&self, j: usize) -> f64 {
+        let b = self.stable[j].basin;
+        angle::ccw_dist(b.0, b.1)
+    }
+
+    /// The stable edges (indices) whose basins are narrower than `width`
+    /// radians: facets of a flattened curve, which the real, smooth part
+    /// does not rest on, and which short fences cannot push stably.
+    pub fn narrow_basins(&self, width: f64) -> Vec<usize> {
+        (0..self.stable.len())
+            .filter(|&j| self.basin_width(j) < width)
+            .collect()
     }
 
     /// Distance from `theta` to the nearest divergent orientation, radians.

@@ -91,7 +91,7 @@ pub enum Facet {
 
 /// A part resting on a stable edge against a stop, ready for stable-push
 /// analysis (module docs).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct PushConfig {
     /// Hull edge on the fence.
     pub edge: usize,

@@ -177,6 +177,35 @@ pub fn center_offset_from_stop(pf: &PushFunction, edge: usize, stop: Stop) -> f6
     pts.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max)
 }
 
+/// Time to slide `d` along a fence tilting at `wt` rad/s up to `phi` at
+/// belt speed `v`, from the start of the tilt (DOMAIN.md: the part slides
+/// at `v sin(phi)`; along the ramp the fence's angle is `wt t`).
+pub fn slide_time(d: f64, phi: f64, v: f64, wt: f64) -> f64 {
+    if d <= 0.0 || phi <= 0.0 {
+        return 0.0;
+    }
+    let ramp = v * (1.0 - phi.cos()) / wt;
+    if d <= ramp {
+        (1.0 - d * wt / v).clamp(-1.0, 1.0).acos() / wt
+    } else {
+        phi / wt + (d - ramp) / (v * phi.sin())
+    }
+}
+
+/// How far the part has slid `t` seconds into a tilt (the inverse of
+/// [`slide_time`], before the part reaches the stop).
+pub fn slide_distance(t: f64, phi: f64, v: f64, wt: f64) -> f64 {
+    if t <= 0.0 || phi <= 0.0 {
+        return 0.0;
+    }
+    let up = phi / wt;
+    if t <= up {
+        v * (1.0 - (wt * t).cos()) / wt
+    } else {
+        v * (1.0 - phi.cos()) / wt + v * phi.sin() * (t - up)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -244,6 +273,25 @@ mod tests {
                 );
                 assert_eq!(tilt_limit(&p, s.edge, stop), FRAC_PI_2);
             }
+        }
+    }
+
+    #[test]
+    fn slide_times() {
+        // Long slide: ramp then constant speed.
+        let (v, wt, phi) = (20.0, rad(6.0), rad(45.0));
+        let ramp = v * (1.0 - phi.cos()) / wt;
+        let t = slide_time(ramp + 100.0, phi, v, wt);
+        assert!((t - (phi / wt + 100.0 / (v * phi.sin()))).abs() < 1e-9);
+        // Short slide: done within the ramp.
+        let t = slide_time(ramp / 2.0, phi, v, wt);
+        assert!(t < phi / wt);
+        let back = v * (1.0 - (wt * t).cos()) / wt;
+        assert!((back - ramp / 2.0).abs() < 1e-9);
+        // The distance inverts the time, on the ramp and after it.
+        for d in [1.0, ramp / 3.0, ramp, ramp + 1.0, 300.0] {
+            let t = slide_time(d, phi, v, wt);
+            assert!((slide_distance(t, phi, v, wt) - d).abs() < 1e-9, "{d}");
         }
     }
 

@@ -17,12 +17,11 @@
 use std::ops::Range;
 use std::path::Path;
 
-use miette::{Diagnostic, NamedSource, SourceSpan};
 use serde::Deserialize;
-use thiserror::Error;
 use toml::Spanned;
 
 use super::{GeometryError, Part};
+pub use crate::diag::FileError as PartFileError;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -38,91 +37,10 @@ struct PartFile {
 /// A point as written in the file, with its place.
 type SpannedPoint = Spanned<Vec<f64>>;
 
-/// A part file that could not be loaded: where, what, and how to fix it.
-#[derive(Debug, Clone, Error, Diagnostic)]
-#[error("{path}:{line}:{column}: {message}")]
-pub struct PartFileError {
-    /// The file's path as given.
-    pub path: String,
-    /// 1-based line of the offending text (0 when the file could not be read).
-    pub line: usize,
-    /// 1-based column.
-    pub column: usize,
-    /// What is wrong.
-    pub message: String,
-    /// How to fix it.
-    #[help]
-    pub help: Option<String>,
-    #[source_code]
-    src: NamedSource<String>,
-    #[label("{label}")]
-    span: Option<SourceSpan>,
-    label: String,
-}
-
-impl PartFileError {
-    fn new(
-        path: &str,
-        text: &str,
-        span: Option<Range<usize>>,
-        message: String,
-        help: &str,
-    ) -> Self {
-        let (line, column) = span
-            .as_ref()
-            .map(|s| line_col(text, s.start))
-            .unwrap_or((0, 0));
-        let label = message.clone();
-        PartFileError {
-            path: path.to_string(),
-            line,
-            column,
-            message,
-            help: (!help.is_empty()).then(|| help.to_string()),
-            src: NamedSource::new(path, text.to_string()),
-            span: span.map(|s| SourceSpan::from(s.start..s.end.max(s.start))),
-            label,
-        }
-    }
-
-    /// An error reading the file itself (missing, unreadable, not UTF-8).
-    pub fn io(path: &str, err: &std::io::Error) -> Self {
-        PartFileError::new(
-            path,
-            "",
-            None,
-            format!("cannot read the part file: {err}"),
-            "check the path",
-        )
-    }
-
-    /// One line, for status bars: `file:line:col: message (help)`.
-    pub fn one_line(&self) -> String {
-        let loc = if self.line > 0 {
-            format!("{}:{}:{}", self.path, self.line, self.column)
-        } else {
-            self.path.clone()
-        };
-        match &self.help {
-            Some(h) => format!("{loc}: {} ({h})", self.message),
-            None => format!("{loc}: {}", self.message),
-        }
-    }
-}
-
-/// 1-based line and column (in characters) of a byte offset.
-fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let offset = offset.min(text.len());
-    let before = text.get(..offset).unwrap_or(text);
-    let line = before.matches('\n').count() + 1;
-    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    (line, col)
-}
-
 /// Read and validate a part file.
 pub fn load_part(path: &Path) -> Result<Part, PartFileError> {
     let shown = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| PartFileError::io(&shown, &e))?;
+    let bytes = std::fs::read(path).map_err(|e| PartFileError::io(&shown, "part", &e))?;
     let text = String::from_utf8(bytes).map_err(|_| {
         PartFileError::new(
             &shown,
@@ -359,12 +277,5 @@ mod tests {
         assert!(e.line >= 1);
         let e = err("vertices = [[0, 0], [10, 10], [10, 0], [0, 10]]\n");
         assert!(e.message.contains("intersects itself"));
-    }
-
-    #[test]
-    fn line_col_counts_characters() {
-        assert_eq!(line_col("ab\ncd", 4), (2, 2));
-        assert_eq!(line_col("é\nx", 3), (2, 1));
-        assert_eq!(line_col("", 10), (1, 1));
     }
 }

@@ -5,14 +5,17 @@
 //! offending line.
 
 pub mod file;
-mod geometry;
+pub mod import;
 pub mod samples;
+mod validate;
 
+pub use crate::geom::inside;
 pub use file::{PartFileError, load_part, parse_part};
-pub use geometry::inside;
-pub use geometry::{GeometryError, MAX_COORD};
+pub use validate::{GeometryError, MAX_COORD};
 
 use nalgebra::{Point2, Vector2};
+
+use crate::geom::polygon;
 
 /// A validated part: a simple polygon (CCW, no repeated or collinear
 /// consecutive vertices) with a center of friction strictly inside its hull.
@@ -58,19 +61,19 @@ impl Part {
         holes: &[Vec<[f64; 2]>],
         center: Option<[f64; 2]>,
     ) -> Result<Part, GeometryError> {
-        let (outline, outer_centroid) = geometry::validate_outline(vertices)?;
+        let (outline, outer_centroid) = validate::validate_outline(vertices)?;
         let mut hole_pts = Vec::with_capacity(holes.len());
         let (mut area, mut moment) = (
-            geometry::signed_area(&outline).abs(),
-            outer_centroid.coords * geometry::signed_area(&outline).abs(),
+            polygon::signed_area(&outline).abs(),
+            outer_centroid.coords * polygon::signed_area(&outline).abs(),
         );
         for (k, h) in holes.iter().enumerate() {
-            let (hp, hc) = geometry::validate_outline(h).map_err(|e| GeometryError::BadHole {
+            let (hp, hc) = validate::validate_outline(h).map_err(|e| GeometryError::BadHole {
                 hole: k,
                 why: e.to_string(),
             })?;
-            geometry::check_hole(&outline, &hole_pts, &hp, k)?;
-            let a = geometry::signed_area(&hp).abs();
+            validate::check_hole(&outline, &hole_pts, &hp, k)?;
+            let a = polygon::signed_area(&hp).abs();
             area -= a;
             moment -= hc.coords * a;
             hole_pts.push(hp);
@@ -82,12 +85,12 @@ impl Part {
         };
         let c = match center {
             Some([x, y]) => {
-                geometry::check_coord(x, y).map_err(|_| GeometryError::CenterNotFinite)?;
+                validate::check_coord(x, y).map_err(|_| GeometryError::CenterNotFinite)?;
                 Point2::new(x, y)
             }
             None => centroid,
         };
-        geometry::check_center_inside(&outline, c)?;
+        validate::check_center_inside(&outline, c)?;
         Ok(Part {
             name: name.into(),
             units: "mm".into(),
@@ -101,17 +104,17 @@ impl Part {
 
     /// Area of the part: the outline's less its holes'.
     pub fn area(&self) -> f64 {
-        geometry::signed_area(&self.outline)
+        polygon::signed_area(&self.outline)
             - self
                 .holes
                 .iter()
-                .map(|h| geometry::signed_area(h))
+                .map(|h| polygon::signed_area(h))
                 .sum::<f64>()
     }
 
     /// Area centroid of the outline.
     pub fn centroid(&self) -> Point2<f64> {
-        geometry::area_centroid(&self.outline).unwrap_or(self.center)
+        polygon::area_centroid(&self.outline).unwrap_or(self.center)
     }
 
     /// Largest distance from the center of friction to a point of the part

@@ -1,6 +1,10 @@
 //! Plan files (TOML): the part's path and content hash, the options, the
 //! stages and the final orientation.
 
+// A file error carries the file's text for the caret display; it is made
+// once per failed load, so its size on the stack does not matter.
+#![allow(clippy::result_large_err)]
+
 use std::path::{Component, Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
@@ -8,6 +12,7 @@ use sha2::{Digest, Sha256};
 
 use super::{Plan, PlanOptions, Planner, degs};
 use crate::angle::{deg, out_deg, round_deg, sdeg_of};
+use crate::diag::FileError;
 use crate::mechanics::PushFunction;
 use crate::mechanics::tilt::{Stop, TiltDir};
 
@@ -127,6 +132,36 @@ impl PlanFile {
     pub fn from_toml(text: &str) -> Result<PlanFile, toml::de::Error> {
         toml::from_str(text)
     }
+}
+
+/// Parse the text of a plan file read from `path` (used in messages), with
+/// the line, column and a fix for every error.
+pub fn parse_plan(path: &str, text: &str) -> Result<PlanFile, FileError> {
+    PlanFile::from_toml(text).map_err(|e| {
+        let msg = e.message().trim().to_string();
+        let help = if looks_like_a_part(text) {
+            "this is a part file; give a plan file (onejoc plan PART --out plans/NAME.toml writes one)"
+        } else if msg.contains("unknown field") || msg.contains("missing field") {
+            "a plan file has part, part_sha256, part_name, planner, [options], [[stages]] and [final] (onejoc plan PART --out writes one)"
+        } else {
+            "fix the TOML here, or write the plan again with onejoc plan PART --out"
+        };
+        FileError::new(path, text, e.span(), msg, help)
+    })
+}
+
+/// Read and parse a plan file.
+pub fn load_plan(path: &Path) -> Result<PlanFile, FileError> {
+    let shown = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| FileError::io(&shown, "plan", &e))?;
+    parse_plan(&shown, &text)
+}
+
+/// A part file given where a plan file was expected: it has vertices and
+/// no stages.
+fn looks_like_a_part(text: &str) -> bool {
+    text.parse::<toml::Table>()
+        .is_ok_and(|t| t.contains_key("vertices") && !t.contains_key("part_sha256"))
 }
 
 /// `.` and `..` resolved lexically (`plans/../parts/x.toml` is

@@ -70,7 +70,7 @@ pub struct PlanOptions {
     /// The machine the plan runs on (speeds, fence, pivot), for timing and
     /// simulation.
     #[serde(default)]
-    pub machine: crate::sim::Machine,
+    pub machine: crate::machine::Machine,
     /// The plan must work for every center of friction within this radius
     /// of the nominal one (part units; 0: the nominal center only).
     #[serde(default)]
@@ -88,7 +88,7 @@ impl Default for PlanOptions {
             min_range_deg: DEFAULT_MIN_RANGE_DEG,
             tilt_cap_deg: DEFAULT_TILT_CAP_DEG,
             max_states: DEFAULT_MAX_STATES,
-            machine: crate::sim::Machine::default(),
+            machine: crate::machine::Machine::default(),
             center_radius: 0.0,
         }
     }
@@ -146,8 +146,8 @@ impl PlanOptions {
         let mc = &self.machine;
         let positive = |x: f64| x.is_finite() && x > 0.0;
         let pivot_ok = match mc.pivot {
-            crate::sim::Pivot::Fixed => true,
-            crate::sim::Pivot::Rolling { radius } => positive(radius),
+            crate::machine::Pivot::Fixed => true,
+            crate::machine::Pivot::Rolling { radius } => positive(radius),
         };
         if !(positive(mc.belt_speed)
             && positive(mc.push_speed_deg)

@@ -1,256 +1,68 @@
 //! The dashboard's state and its one `update` (The Elm Architecture): every
-//! input, tick and file event arrives as a [`Msg`]; nothing else changes
-//! the state. Pure: no terminal, no files, no clock.
+//! input, tick, file event and job's answer arrives as a [`Msg`]; nothing
+//! else changes the state. Pure: no terminal, no files, no clock. Slow
+//! work is asked of the runner as [`Effect`]s.
 
 use std::path::PathBuf;
 
 use ratatui::crossterm::event::{KeyEvent, KeyEventKind, MouseButton, MouseEvent, MouseEventKind};
 
+use super::jobs::{AnalysisJob, Job, JobDone, JobKind, PictureJob, PlanJob};
 use super::keys::{Action, action_for};
 use super::layout::Areas;
+pub use super::model::{Saved, Shown, ShownRun};
+pub use super::msg::{Effect, Msg};
 use crate::angle::rad;
 use crate::mechanics::PushFunction;
-use crate::mechanics::tilt::TiltDir;
 use crate::part::{Part, parse_part};
-use crate::plan::file::PlanFile;
-use crate::plan::{
-    self, PlanOptions, PlanOutcome, Preset, Stage, Warning, build_stage, final_tilt,
-};
+use crate::plan::file::{PlanFile, parse_plan, sha256_hex};
+pub use crate::plan::program::{Step, StepKind};
+use crate::plan::replay::StageTrace;
+use crate::plan::{self, PlanOptions, Preset};
+use crate::stability::{PlanStability, PushPicture, PushStage, StageReport};
 
-/// Everything that can happen.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Msg {
-    /// A key press.
-    Key(KeyEvent),
-    /// A mouse event.
-    Mouse(MouseEvent),
-    /// The terminal was resized.
-    Resize(u16, u16),
-    /// An animation tick of `dt` seconds.
-    Tick(f64),
-    /// The part file now reads `text` (at wall-clock time `at`, for the status bar).
-    PartText {
-        /// File content.
-        text: String,
-        /// When it was read, e.g. `12:04:31`.
-        at: String,
-    },
-    /// The part file could not be read (deleted, renamed away, unreadable).
-    PartMissing {
-        /// Why.
-        why: String,
-    },
-    /// The plan file now reads `text`.
-    PlanText {
-        /// File content.
-        text: String,
-        /// When it was read.
-        at: String,
-    },
-    /// A save finished (or failed): the message for the status bar.
-    Saved(Result<String, String>),
-    /// The stable-push analysis of plan number `generation` finished.
-    PushAnalysis {
-        /// Which plan it is for (stale results are dropped).
-        generation: u64,
-        /// The analysis.
-        report: Box<crate::sim::stability::PlanStability>,
-    },
-}
+/// Largest grid of the stable-push view's region map.
+pub const PUSH_VIEW_GRID: (usize, usize) = (100, 60);
 
-/// Requests from `update` that the runner carries out (effects stay out of
-/// the pure core).
-#[derive(Debug, Clone, PartialEq)]
-pub enum Effect {
-    /// Write `text` to `path`.
-    Save {
-        /// Where.
-        path: PathBuf,
-        /// The plan file's text.
-        text: String,
-    },
-    /// Run the stable-push analysis of the plan on screen (slow: the runner
-    /// does it off the input thread and answers with
-    /// [`Msg::PushAnalysis`]).
-    AnalyzePushes(Box<PushJob>),
-}
+/// Seconds one step's motion takes when playing.
+pub const STEP_SECONDS: f64 = 1.4;
 
-/// A stable-push analysis to run: [`PushJob::run`].
+/// How the dashboard starts.
 #[derive(Debug, Clone)]
-pub struct PushJob {
-    /// The plan it is for.
-    pub generation: u64,
-    /// The part.
+pub struct Init {
+    /// The part (the bundled one when there is no file).
     pub part: Part,
-    /// Its push function.
-    pub pf: PushFunction,
-    /// The pushes.
-    pub stages: Vec<crate::sim::stability::PushStage>,
-    /// The machine.
-    pub machine: crate::sim::Machine,
+    /// The part file, `None` for the bundled default.
+    pub part_path: Option<PathBuf>,
+    /// The part file's text as read (for the digest and identical saves).
+    pub part_text: Option<String>,
+    /// Planner options.
+    pub opts: PlanOptions,
+    /// A saved plan to debug.
+    pub saved: Option<(PathBuf, PlanFile)>,
+    /// The center radius follows the part file's `center_uncertainty` on
+    /// reload (no `--center-radius` override).
+    pub center_from_file: bool,
+    /// Use colour.
+    pub color: bool,
 }
 
-/// The push function follows from the part.
-impl PartialEq for PushJob {
-    fn eq(&self, o: &PushJob) -> bool {
-        self.generation == o.generation
-            && self.part == o.part
-            && self.stages == o.stages
-            && self.machine == o.machine
-    }
-}
-
-impl PushJob {
-    /// Run it, as the message that carries the answer.
-    pub fn run(&self) -> Msg {
-        Msg::PushAnalysis {
-            generation: self.generation,
-            report: Box::new(crate::sim::stability::analyze_on(
-                &self.part,
-                &self.pf,
-                &self.stages,
-                &self.machine,
-                1,
-            )),
+impl Init {
+    /// A dashboard on `part` from `path`, with default options.
+    pub fn new(part: Part, part_path: Option<PathBuf>, opts: PlanOptions) -> Init {
+        let part_text = part_path
+            .as_ref()
+            .and_then(|p| std::fs::read_to_string(p).ok());
+        Init {
+            part,
+            part_path,
+            part_text,
+            opts,
+            saved: None,
+            center_from_file: true,
+            color: false,
         }
     }
-}
-
-/// The kinds of step of a plan (DOMAIN.md, "A plan").
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum StepKind {
-    /// The initial catch from an unknown pose.
-    InitialCatch,
-    /// A stage's tilt.
-    Tilt,
-    /// A stage's stable push.
-    Push,
-    /// A stage's release, drift and catch.
-    Catch,
-    /// The final tilt.
-    FinalTilt,
-}
-
-/// One step of the timeline.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Step {
-    /// What happens.
-    pub kind: StepKind,
-    /// The stage it belongs to (`None` for the initial catch and final tilt).
-    pub stage: Option<usize>,
-}
-
-/// The plan as the dashboard shows it: planned, or replayed from a file.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PlanView {
-    /// The stages (possibly fewer than saved, when a replay broke).
-    pub stages: Vec<Stage>,
-    /// Possible orientations at the start (one per class).
-    pub initial: Vec<usize>,
-    /// Possible orientations at the end.
-    pub final_set: Vec<usize>,
-    /// The final tilt and its angle.
-    pub final_tilt: (TiltDir, f64),
-    /// Why there is no plan, when there is none.
-    pub failure: Option<String>,
-    /// A replayed plan's first broken stage (0-based) and what breaks.
-    pub flagged: Option<(usize, String)>,
-    /// Notes to show.
-    pub notes: Vec<String>,
-    /// Warnings on the final tilt.
-    pub final_warnings: Vec<Warning>,
-}
-
-impl PlanView {
-    /// The steps: initial catch, per stage tilt, push, catch, final tilt.
-    pub fn steps(&self) -> Vec<Step> {
-        let mut v = vec![Step {
-            kind: StepKind::InitialCatch,
-            stage: None,
-        }];
-        for k in 0..self.stages.len() {
-            for kind in [StepKind::Tilt, StepKind::Push, StepKind::Catch] {
-                v.push(Step {
-                    kind,
-                    stage: Some(k),
-                });
-            }
-        }
-        if self.failure.is_none() && self.flagged.is_none() {
-            v.push(Step {
-                kind: StepKind::FinalTilt,
-                stage: None,
-            });
-        }
-        v
-    }
-}
-
-/// Plan `pf` under `opts`, or replay `saved`'s pushes on it.
-pub fn plan_view(pf: &PushFunction, opts: &PlanOptions, saved: Option<&PlanFile>) -> PlanView {
-    let initial: Vec<usize> = (0..pf.classes()).collect();
-    let cap = rad(opts.tilt_cap_deg);
-    let mut v = PlanView {
-        stages: vec![],
-        initial: initial.clone(),
-        final_set: initial.clone(),
-        final_tilt: (TiltDir::Cw, cap),
-        failure: None,
-        flagged: None,
-        notes: vec![],
-        final_warnings: vec![],
-    };
-    match saved {
-        None => match plan::plan_auto(pf, opts) {
-            PlanOutcome::Plan(p) => {
-                v.final_set = vec![p.final_stable];
-                v.final_tilt = (p.final_tilt, p.final_tilt_angle);
-                v.stages = p.stages;
-                v.notes = p.notes;
-                v.final_warnings = p.final_warnings;
-            }
-            PlanOutcome::NotOrientable { reason } | PlanOutcome::SearchLimit { reason, .. } => {
-                v.failure = Some(reason);
-            }
-        },
-        Some(file) => {
-            let sopts = PlanOptions {
-                push_range_deg: [-180.0, 180.0],
-                ..file.options.clone()
-            };
-            let mut state = initial;
-            for (k, st) in file.stages.iter().enumerate() {
-                match build_stage(pf, &state, rad(st.push_deg), &sopts) {
-                    Some(s) => {
-                        state = s.after.clone();
-                        v.stages.push(s);
-                    }
-                    None => {
-                        v.flagged = Some((
-                            k,
-                            format!(
-                                "the push of {}° puts an orientation on a divergent one",
-                                st.push_deg
-                            ),
-                        ));
-                        break;
-                    }
-                }
-            }
-            v.final_set = state.clone();
-            if v.flagged.is_none() && state.len() != 1 {
-                let k = v.stages.len().saturating_sub(1);
-                v.flagged = Some((
-                    k,
-                    format!("the saved plan leaves {} orientations", state.len()),
-                ));
-            }
-            if let Some(&f) = state.first() {
-                v.final_tilt = final_tilt(pf, f, cap);
-            }
-        }
-    }
-    v
 }
 
 /// The dashboard.
@@ -266,12 +78,12 @@ pub struct App {
     pub part_text: Option<String>,
     /// Planner options.
     pub opts: PlanOptions,
-    /// A saved plan being debugged, with its path.
-    pub saved: Option<(PathBuf, PlanFile)>,
-    /// The plan on screen.
-    pub plan: PlanView,
-    /// Its steps.
-    pub steps: Vec<Step>,
+    /// A saved plan being debugged.
+    pub saved: Option<Saved>,
+    /// The plan on screen, once the first planning job has answered.
+    pub shown: Option<Shown>,
+    /// A planning job is running (the screen may show an older plan).
+    pub planning: bool,
     /// Current step.
     pub step: usize,
     /// Progress through the current step's motion, `0..=1` (1: at rest).
@@ -296,69 +108,48 @@ pub struct App {
     pub color: bool,
     /// `r(theta)` sampled for the chart: `(degrees, r)`.
     pub radius_samples: Vec<(f64, f64)>,
-    /// Each step's time at the machine's speeds, s, and whether it is a
-    /// bound (catches, slides) rather than exact.
-    pub step_times: Vec<(f64, bool)>,
-    /// The plan's push tolerance (radians) and center tolerance (part
-    /// units), when there is a plan.
-    pub tolerances: Option<(f64, f64)>,
     /// The stable-push view is on (it replaces the function plots).
     pub push_view: bool,
     /// Which possible orientation of the stage the view shows.
     pub push_case: usize,
-    /// The view's picture, for `(stage, orientation index)`, computed when
-    /// the view is on and the stage or the plan changes.
-    pub push_picture: Option<(usize, usize, crate::sim::stability::PushPicture)>,
+    /// The view's picture, for `(stage, orientation index)`, once its job
+    /// has answered.
+    pub push_picture: Option<(usize, usize, PushPicture)>,
     /// The terminal size the picture was framed for.
     push_picture_size: (u16, u16),
+    /// The picture asked for and not yet back: `(stage, case, size)`.
+    picture_asked: Option<(usize, usize, (u16, u16))>,
     /// The center radius planned for follows the part file's
     /// `center_uncertainty` on reload (no `--center-radius` override).
     pub center_from_file: bool,
     /// The stable-push analysis of the plan on screen, once it has come.
-    pub pushes: Option<crate::sim::stability::PlanStability>,
+    pub pushes: Option<PlanStability>,
     /// Which plan is on screen (counts replans).
     pub generation: u64,
-    /// The plan on screen still needs its stable-push analysis requested.
-    analysis_pending: bool,
 }
 
-/// Largest grid of the stable-push view's region map.
-pub const PUSH_VIEW_GRID: (usize, usize) = (100, 60);
-
-/// Seconds one step's motion takes when playing.
-pub const STEP_SECONDS: f64 = 1.4;
-
 impl App {
-    /// A dashboard on `part`, planning with `opts` (or replaying `saved`).
-    pub fn new(
-        part: Part,
-        part_path: Option<PathBuf>,
-        opts: PlanOptions,
-        saved: Option<(PathBuf, PlanFile)>,
-    ) -> Result<App, String> {
-        let pf = PushFunction::from_part(&part).map_err(|e| e.to_string())?;
-        let plan = plan_view(&pf, &opts, saved.as_ref().map(|s| &s.1));
-        let steps = plan.steps();
+    /// A dashboard, and the jobs it needs to fill its screen.
+    pub fn new(init: Init) -> Result<(App, Vec<Effect>), String> {
+        let pf = PushFunction::from_part(&init.part).map_err(|e| e.to_string())?;
         let mut app = App {
             radius_samples: Vec::new(),
-            step_times: Vec::new(),
-            tolerances: None,
             push_view: false,
             push_case: 0,
             push_picture: None,
             push_picture_size: (0, 0),
-            center_from_file: true,
+            picture_asked: None,
+            center_from_file: init.center_from_file,
             pushes: None,
             generation: 0,
-            analysis_pending: true,
-            part,
+            part: init.part,
             pf,
-            part_path,
-            part_text: None,
-            opts,
-            saved,
-            plan,
-            steps,
+            part_path: init.part_path,
+            part_text: init.part_text,
+            opts: init.opts,
+            saved: init.saved.map(|(path, file)| Saved { path, file }),
+            shown: None,
+            planning: false,
             step: 0,
             phase: 1.0,
             playing: false,
@@ -369,12 +160,11 @@ impl App {
             status: None,
             last_reload: None,
             reloads: 0,
-            color: true,
+            color: init.color,
         };
         app.radius_samples = app.sample_radius();
-        app.step_times = app.compute_step_times();
-        app.tolerances = app.compute_tolerances();
-        Ok(app)
+        let fx = app.replan();
+        Ok((app, fx))
     }
 
     fn sample_radius(&self) -> Vec<(f64, f64)> {
@@ -391,120 +181,78 @@ impl App {
         Areas::new(self.size.0, self.size.1, self.error.is_some())
     }
 
-    /// Times of the dashboard's steps (a stage's catch step includes the
-    /// release and drift).
-    fn compute_step_times(&self) -> Vec<(f64, bool)> {
-        let m = &self.opts.machine;
-        let fin = self
-            .plan
-            .final_set
-            .first()
-            .map_or(0.0, |&j| self.pf.stable[j].angle);
-        let prog = crate::sim::Program::of_stages(
-            &self.part,
-            &self.pf,
-            &self.plan.stages,
-            self.plan.final_tilt,
-            fin,
-            m,
-        );
-        let t = prog.step_times(&self.part, m);
-        let at = |i: usize| t.get(i).map_or(0.0, |s| s.seconds);
-        self.steps
-            .iter()
-            .map(|st| match (st.kind, st.stage) {
-                (StepKind::InitialCatch, _) => (at(0), true),
-                (StepKind::Tilt, Some(k)) => (at(1 + 4 * k), true),
-                (StepKind::Push, Some(k)) => (at(2 + 4 * k), false),
-                (StepKind::Catch, Some(k)) => (at(3 + 4 * k) + at(4 + 4 * k), true),
-                _ => (t.last().map_or(0.0, |s| s.seconds), true),
-            })
-            .collect()
+    /// The timeline's steps (none before the first plan).
+    pub fn steps(&self) -> &[Step] {
+        self.shown.as_ref().map_or(&[], |s| &s.steps)
     }
 
-    fn compute_tolerances(&self) -> Option<(f64, f64)> {
-        if self.plan.failure.is_some() || self.plan.flagged.is_some() || self.plan.stages.is_empty()
-        {
-            return None;
-        }
-        let p = plan::Plan {
-            options: self.opts.clone(),
-            planner: plan::Planner::Bfs,
-            initial: self.plan.initial.clone(),
-            stages: self.plan.stages.clone(),
-            final_stable: *self.plan.final_set.first()?,
-            final_tilt: self.plan.final_tilt.0,
-            final_tilt_angle: self.plan.final_tilt.1,
-            final_warnings: vec![],
-            notes: vec![],
-            shortest_plans: None,
-        };
-        Some((
-            plan::tolerance::push_tolerance(&p),
-            plan::tolerance::center_tolerance(&self.pf, &p, true),
-        ))
-    }
-
-    fn replan(&mut self) {
-        self.plan = plan_view(&self.pf, &self.opts, self.saved.as_ref().map(|s| &s.1));
-        self.steps = self.plan.steps();
-        self.step_times = self.compute_step_times();
-        self.tolerances = self.compute_tolerances();
-        self.step = self.step.min(self.steps.len().saturating_sub(1));
-        self.phase = 1.0;
-        self.push_picture = None;
+    /// Ask for a new plan of the part on screen: a new generation, and a
+    /// planning job (the current plan stays on screen until it answers).
+    fn replan(&mut self) -> Vec<Effect> {
         self.generation += 1;
+        self.planning = true;
         self.pushes = None;
-        self.analysis_pending = true;
+        self.push_picture = None;
+        self.picture_asked = None;
+        let digest = self
+            .part_text
+            .as_ref()
+            .map_or_else(String::new, |t| sha256_hex(t.as_bytes()));
+        vec![Effect::Spawn(Job::Plan(Box::new(PlanJob {
+            generation: self.generation,
+            part: self.part.clone(),
+            pf: self.pf.clone(),
+            opts: self.opts.clone(),
+            saved: self
+                .saved
+                .as_ref()
+                .map(|s| (s.path.clone(), s.file.clone())),
+            part_sha256: digest,
+        })))]
     }
 
-    /// The stable-push analysis the plan on screen needs, if any (it has
-    /// stages and was not requested yet).
-    fn push_job(&mut self) -> Option<Effect> {
-        if !std::mem::take(&mut self.analysis_pending) || self.plan.stages.is_empty() {
-            return None;
+    /// The plan on screen arrived: keep the cursor on the same step, ask
+    /// for its stable-push analysis.
+    fn on_planned(&mut self, shown: Shown) -> Vec<Effect> {
+        let keep = self.steps().get(self.step).copied();
+        let at_end = self.step + 1 >= self.steps().len();
+        self.step = match keep {
+            Some(k) if !at_end => shown.steps.iter().position(|s| *s == k).unwrap_or(0),
+            _ if self.shown.is_none() => 0,
+            _ => shown.steps.len().saturating_sub(1),
+        };
+        self.step = self.step.min(shown.steps.len().saturating_sub(1));
+        self.phase = 1.0;
+        self.planning = false;
+        self.picture_asked = None;
+        let stages: Vec<PushStage> = PushStage::of_trace(&self.pf, &shown.trace);
+        self.shown = Some(shown);
+        if stages.is_empty() {
+            return vec![];
         }
-        let stages = self
-            .plan
-            .stages
-            .iter()
-            .map(|s| crate::sim::stability::PushStage {
-                stop: s.tilt.stop(),
-                push: s.push,
-                possible: plan::members(&self.pf, &s.before),
-            })
-            .collect();
-        Some(Effect::AnalyzePushes(Box::new(PushJob {
+        vec![Effect::Spawn(Job::Analysis(Box::new(AnalysisJob {
             generation: self.generation,
             part: self.part.clone(),
             pf: self.pf.clone(),
             stages,
             machine: self.opts.machine.clone(),
-        })))
-    }
-
-    /// Run the pending stable-push analysis here and now (headless frames).
-    pub fn analyze_pushes_now(&mut self) {
-        if let Some(Effect::AnalyzePushes(job)) = self.push_job() {
-            let msg = job.run();
-            self.update(msg);
-        }
+        })))]
     }
 
     /// The analysis of the current step's stage, once it has come.
-    pub fn stage_pushes(&self) -> Option<&crate::sim::stability::StageReport> {
-        let k = self.steps.get(self.step)?.stage?;
+    pub fn stage_pushes(&self) -> Option<&StageReport> {
+        let k = self.steps().get(self.step)?.stage?;
         self.pushes.as_ref()?.stages.get(k)
     }
 
     /// The stage the stable-push view is about: the current step's, the
     /// first before the stages begin, the last after them.
     pub fn push_view_stage(&self) -> Option<usize> {
-        let n = self.plan.stages.len();
+        let n = self.shown.as_ref()?.trace.stages.len();
         if n == 0 {
             return None;
         }
-        Some(match self.steps.get(self.step) {
+        Some(match self.steps().get(self.step) {
             Some(Step { stage: Some(k), .. }) => (*k).min(n - 1),
             Some(Step {
                 kind: StepKind::InitialCatch,
@@ -514,36 +262,52 @@ impl App {
         })
     }
 
-    /// Turn the stable-push view on (showing possible orientation `case` of
-    /// the stage) or off, as the `v` and `o` keys do.
-    pub fn show_push_view(&mut self, on: bool, case: usize) {
-        self.push_view = on;
-        self.push_case = case;
-        self.push_picture = None;
-        self.sync_push_picture();
+    /// How many possible orientations the stable-push view can show for
+    /// the current stage (the `o` key cycles through them).
+    pub fn push_view_cases(&self) -> usize {
+        self.push_view_stage()
+            .map_or(0, |k| self.push_view_members(k).len())
     }
 
-    /// Bring the stable-push picture up to date with the step and the plan.
-    fn sync_push_picture(&mut self) {
-        if !self.push_view {
-            return;
+    /// The possible orientations (stable edges, every member) the current
+    /// stage's push may start from, for the stable-push view.
+    fn push_view_members(&self, k: usize) -> Vec<usize> {
+        self.shown
+            .as_ref()
+            .and_then(|s| s.trace.stages.get(k))
+            .map_or_else(Vec::new, |st| plan::members(&self.pf, &st.before))
+    }
+
+    /// Ask for the stable-push picture the view needs, if it is not on
+    /// screen or on its way.
+    fn sync_push_picture(&mut self) -> Vec<Effect> {
+        // While a plan is on its way the one on screen is stale: ask for
+        // the picture of the new one when it comes.
+        if !self.push_view || self.planning {
+            return vec![];
         }
         let Some(k) = self.push_view_stage() else {
             self.push_picture = None;
-            return;
+            return vec![];
         };
-        let stage = &self.plan.stages[k];
-        let possible = plan::members(&self.pf, &stage.before);
+        let possible = self.push_view_members(k);
         if possible.is_empty() {
             self.push_picture = None;
-            return;
+            return vec![];
         }
         let case = self.push_case % possible.len();
+        let want = (k, case, self.size);
         if self.push_picture_size == self.size
             && matches!(&self.push_picture, Some((s, c, _)) if *s == k && *c == case)
         {
-            return;
+            return vec![];
         }
+        if self.picture_asked == Some(want) {
+            return vec![];
+        }
+        let Some(st) = self.shown.as_ref().and_then(|s| s.trace.stages.get(k)) else {
+            return vec![];
+        };
         // Frame the picture for its panel (a cell is about twice as tall as
         // it is wide), and sample it at about the panel's braille dots.
         let (aspect, grid) = match self.areas() {
@@ -563,34 +327,35 @@ impl App {
             }
             None => (None, PUSH_VIEW_GRID),
         };
-        let ps = crate::sim::stability::PushStage {
-            stop: stage.tilt.stop(),
-            push: stage.push,
-            possible: possible.clone(),
-        };
-        let pic = crate::sim::stability::push_picture(
-            &self.part,
-            &self.pf,
-            &ps,
-            possible[case],
-            &self.opts.machine,
+        self.picture_asked = Some(want);
+        vec![Effect::Spawn(Job::Picture(Box::new(PictureJob {
+            generation: self.generation,
+            stage: k,
+            case,
+            part: self.part.clone(),
+            pf: self.pf.clone(),
+            push: PushStage {
+                stop: st.command.tilt.stop(),
+                push: st.command.push,
+                possible: possible.clone(),
+            },
+            stable: possible[case],
+            machine: self.opts.machine.clone(),
             grid,
             aspect,
-        );
-        self.push_picture = Some((k, case, pic));
-        self.push_picture_size = self.size;
+            size: self.size,
+        })))]
     }
 
     fn go(&mut self, step: usize) {
-        self.step = step.min(self.steps.len().saturating_sub(1));
+        self.step = step.min(self.steps().len().saturating_sub(1));
         self.phase = 1.0;
     }
 
     /// The one place state changes. Returns effects for the runner.
     pub fn update(&mut self, msg: Msg) -> Vec<Effect> {
         let mut fx = self.update_inner(msg);
-        self.sync_push_picture();
-        fx.extend(self.push_job());
+        fx.extend(self.sync_push_picture());
         fx
     }
 
@@ -601,7 +366,7 @@ impl App {
             Msg::Mouse(m) => self.on_mouse(m),
             Msg::Resize(w, h) => self.size = (w, h),
             Msg::Tick(dt) => self.on_tick(dt),
-            Msg::PartText { text, at } => self.on_part_text(text, at),
+            Msg::PartText { text, at } => return self.on_part_text(text, at),
             Msg::PartMissing { why } => {
                 let name = self
                     .part_path
@@ -611,18 +376,60 @@ impl App {
                     "error: waiting for {name} ({why}); showing the last good part"
                 ));
             }
-            Msg::PlanText { text, at } => self.on_plan_text(text, at),
+            Msg::PlanText { text, at } => return self.on_plan_text(text, at),
+            Msg::PlanMissing { why } => {
+                let name = self
+                    .saved
+                    .as_ref()
+                    .map_or("the plan".into(), |p| p.path.display().to_string());
+                self.error = Some(format!(
+                    "error: waiting for {name} ({why}); showing the last good plan"
+                ));
+            }
             Msg::Saved(r) => match r {
                 Ok(s) => self.status = Some(s),
                 Err(e) => self.error = Some(format!("error: {e}")),
             },
-            Msg::PushAnalysis { generation, report } => {
-                if generation == self.generation {
-                    self.pushes = Some(*report);
-                }
+            Msg::Job(done) => return self.on_job(done),
+            Msg::Seek { step, phase } => {
+                self.playing = false;
+                self.go(step);
+                self.phase = phase.clamp(0.0, 1.0);
+            }
+            Msg::PushView(case) => {
+                self.push_view = case.is_some();
+                self.push_case = case.unwrap_or(0);
+                self.push_picture = None;
             }
         }
         Vec::new()
+    }
+
+    fn on_job(&mut self, done: JobDone) -> Vec<Effect> {
+        match done {
+            JobDone::Planned {
+                generation, shown, ..
+            } if generation == self.generation => return self.on_planned(*shown),
+            JobDone::Analysis { generation, report } if generation == self.generation => {
+                self.pushes = Some(*report);
+            }
+            JobDone::Picture {
+                generation,
+                stage,
+                case,
+                size,
+                picture,
+            } if generation == self.generation => {
+                if self.picture_asked == Some((stage, case, size)) {
+                    self.picture_asked = None;
+                }
+                self.push_picture = Some((stage, case, *picture));
+                self.push_picture_size = size;
+            }
+            JobDone::Cancelled(JobKind::Plan) => self.planning = false,
+            _ => {}
+        }
+        vec![]
     }
 
     fn on_key(&mut self, k: KeyEvent) -> Vec<Effect> {
@@ -657,7 +464,7 @@ impl App {
             Action::PlayPause => {
                 self.playing = !self.playing;
                 if self.playing {
-                    if self.step + 1 >= self.steps.len() && self.phase >= 1.0 {
+                    if self.step + 1 >= self.steps().len() && self.phase >= 1.0 {
                         self.step = 0;
                     }
                     self.phase = 0.0;
@@ -677,7 +484,7 @@ impl App {
                 let (lo, hi) = Preset::ALL[i].range_deg();
                 self.opts.push_range_deg = [lo, hi];
                 self.saved_to_live();
-                self.replan();
+                return self.replan();
             }
             Action::WiderMin | Action::NarrowerMin => {
                 let d = if action == Action::WiderMin {
@@ -687,7 +494,7 @@ impl App {
                 };
                 self.opts.min_range_deg = (self.opts.min_range_deg.round() + d).clamp(0.0, 90.0);
                 self.saved_to_live();
-                self.replan();
+                return self.replan();
             }
             Action::Save => return self.save(),
             Action::PushView => {
@@ -730,11 +537,11 @@ impl App {
                     {
                         let first = super::widgets::timeline::first_visible(
                             self.step,
-                            self.steps.len(),
+                            self.steps().len(),
                             t.height as usize,
                         );
                         let idx = first + (m.row - t.y) as usize;
-                        if idx < self.steps.len() {
+                        if idx < self.steps().len() {
                             self.playing = false;
                             self.go(idx);
                         }
@@ -751,7 +558,7 @@ impl App {
         }
         self.phase += dt / STEP_SECONDS;
         if self.phase >= 1.0 {
-            if self.step + 1 < self.steps.len() {
+            if self.step + 1 < self.steps().len() {
                 self.step += 1;
                 self.phase = 0.0;
             } else {
@@ -761,9 +568,9 @@ impl App {
         }
     }
 
-    fn on_part_text(&mut self, text: String, at: String) {
+    fn on_part_text(&mut self, text: String, at: String) -> Vec<Effect> {
         if self.part_text.as_deref() == Some(text.as_str()) && self.error.is_none() {
-            return; // identical content: no replan
+            return vec![]; // identical content: no replan
         }
         let path = self
             .part_path
@@ -792,28 +599,33 @@ impl App {
                 self.last_reload = Some(at);
                 self.reloads += 1;
                 self.radius_samples = self.sample_radius();
-                self.replan();
+                self.replan()
             }
             Err(e) => {
                 self.part_text = Some(text);
                 self.error = Some(format!("error: {e}"));
+                vec![]
             }
         }
     }
 
-    fn on_plan_text(&mut self, text: String, at: String) {
-        let Some((path, _)) = &self.saved else { return };
-        match PlanFile::from_toml(&text) {
+    fn on_plan_text(&mut self, text: String, at: String) -> Vec<Effect> {
+        let Some(saved) = &self.saved else {
+            return vec![];
+        };
+        let path = saved.path.clone();
+        match parse_plan(&path.display().to_string(), &text) {
+            Ok(f) if f == saved.file && self.error.is_none() => vec![],
             Ok(f) => {
-                let path = path.clone();
                 self.opts = f.options.clone();
-                self.saved = Some((path, f));
+                self.saved = Some(Saved { path, file: f });
                 self.error = None;
                 self.last_reload = Some(at);
-                self.replan();
+                self.replan()
             }
             Err(e) => {
-                self.error = Some(format!("error: {}: {}", path.display(), e.message().trim()))
+                self.error = Some(format!("error: {}", e.one_line()));
+                vec![]
             }
         }
     }
@@ -825,30 +637,18 @@ impl App {
             );
             return vec![];
         };
-        if self.plan.failure.is_some() || self.plan.flagged.is_some() {
+        let Some(plan) = self.shown.as_ref().and_then(|s| s.plan.as_ref()) else {
             self.status = Some("nothing to save: there is no valid plan on screen".into());
             return vec![];
-        }
+        };
         let stem = part_path
             .file_stem()
             .map_or("part".into(), |s| s.to_string_lossy().into_owned());
         let dest = PathBuf::from("plans").join(format!("{stem}.toml"));
-        let plan = plan::Plan {
-            options: self.opts.clone(),
-            planner: plan::Planner::Bfs,
-            initial: self.plan.initial.clone(),
-            stages: self.plan.stages.clone(),
-            final_stable: self.plan.final_set.first().copied().unwrap_or(0),
-            final_tilt: self.plan.final_tilt.0,
-            final_tilt_angle: self.plan.final_tilt.1,
-            final_warnings: self.plan.final_warnings.clone(),
-            notes: vec![],
-            shortest_plans: None,
-        };
         let rel = crate::plan::file::relative_path(std::path::Path::new("plans"), &part_path);
         let bytes = self.part_text.clone().unwrap_or_default();
         let file = PlanFile::from_plan(
-            &plan,
+            plan,
             &self.pf,
             &self.part.name,
             &rel.to_string_lossy().replace('\\', "/"),
@@ -863,45 +663,17 @@ impl App {
         }
     }
 
-    /// Possible orientations at the current step (after it).
+    /// Possible orientations (classes) at the current step (after it).
     pub fn possible(&self) -> Vec<usize> {
-        self.possible_at(self.step)
+        self.shown
+            .as_ref()
+            .map_or_else(Vec::new, |s| s.possible_at(self.step).to_vec())
     }
 
-    /// Possible orientations after step `i`.
-    pub fn possible_at(&self, i: usize) -> Vec<usize> {
-        match self.steps.get(i) {
-            Some(Step {
-                kind: StepKind::InitialCatch,
-                ..
-            })
-            | None => self.plan.initial.clone(),
-            Some(Step {
-                kind: StepKind::Tilt | StepKind::Push,
-                stage: Some(k),
-            }) => self
-                .plan
-                .stages
-                .get(*k)
-                .map_or(vec![], |s| s.before.clone()),
-            Some(Step {
-                kind: StepKind::Catch,
-                stage: Some(k),
-            }) => self.plan.stages.get(*k).map_or(vec![], |s| s.after.clone()),
-            Some(Step {
-                kind: StepKind::FinalTilt,
-                ..
-            }) => self.plan.final_set.clone(),
-            Some(_) => vec![],
-        }
-    }
-
-    /// The stage the current step belongs to.
-    pub fn current_stage(&self) -> Option<&Stage> {
-        self.steps
-            .get(self.step)
-            .and_then(|s| s.stage)
-            .and_then(|k| self.plan.stages.get(k))
+    /// The stage the current step belongs to, as replayed.
+    pub fn current_stage(&self) -> Option<&StageTrace> {
+        let k = self.steps().get(self.step)?.stage?;
+        self.shown.as_ref()?.trace.stages.get(k)
     }
 
     /// The plan's options as one line.

@@ -5,8 +5,11 @@
 //! threads all send `Msg`s); [`render_text`] draws a frame headless.
 
 pub mod app;
+pub mod jobs;
 pub mod keys;
 pub mod layout;
+pub mod model;
+pub mod msg;
 pub mod run;
 pub mod scene;
 pub mod theme;
@@ -48,6 +51,98 @@ pub fn view(app: &App, f: &mut Frame) {
     if app.help {
         widgets::help::draw(f, Rect::new(0, 0, area.width, area.height));
     }
+}
+
+/// Carry out `effects` here and now, as a headless runner does (`onejoc
+/// render`, tests): jobs run on this thread and their answers go back
+/// into `app` until nothing is left to do. Saves are not carried out but
+/// returned.
+pub fn settle(app: &mut App, mut effects: Vec<app::Effect>) -> Vec<app::Effect> {
+    let mut unperformed = Vec::new();
+    while !effects.is_empty() {
+        let mut next = Vec::new();
+        for e in effects {
+            match e {
+                app::Effect::Spawn(job) => {
+                    let msg = job.run(&jobs::Cancel::default());
+                    next.extend(app.update(msg));
+                }
+                app::Effect::Cancel(_) => {}
+                other => unperformed.push(other),
+            }
+        }
+        effects = next;
+    }
+    unperformed
+}
+
+/// A dashboard with its first plan and analyses done, as a headless
+/// runner has it once the background work is back.
+pub fn open(init: app::Init) -> Result<App, String> {
+    let (mut app, fx) = App::new(init)?;
+    settle(&mut app, fx);
+    Ok(app)
+}
+
+/// What frame to draw headless: a step (1-based, as the timeline numbers
+/// them), a phase of its motion, a size, and optionally the stable-push
+/// view on a possible orientation (1-based).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrameRequest {
+    /// The step, from 1 (the initial catch).
+    pub step: usize,
+    /// Progress through the step's motion, 0 (start) to 1 (at rest).
+    pub phase: f64,
+    /// Columns and rows.
+    pub size: (u16, u16),
+    /// The stable-push view on this possible orientation of the stage.
+    pub push_view: Option<usize>,
+}
+
+/// The frame the dashboard shows for `init` once its background work is
+/// back, at the step, phase and size asked for (`onejoc render`, and the
+/// tests' snapshots). `Err` says what is wrong with the request.
+pub fn render_frame(init: app::Init, req: FrameRequest) -> Result<String, String> {
+    if req.step == 0 {
+        return Err("steps are numbered from 1 (the initial catch)".into());
+    }
+    if !(0.0..=1.0).contains(&req.phase) {
+        return Err("--phase must be from 0 to 1".into());
+    }
+    let mut app = open(init)?;
+    send(&mut app, app::Msg::Resize(req.size.0, req.size.1));
+    let n = app.steps().len();
+    if req.step > n {
+        return Err(format!(
+            "the plan has {n} steps; --step must be from 1 to {n}"
+        ));
+    }
+    send(
+        &mut app,
+        app::Msg::Seek {
+            step: req.step - 1,
+            phase: req.phase,
+        },
+    );
+    if let Some(case) = req.push_view {
+        let n = app.push_view_cases();
+        if n == 0 {
+            return Err("--push-view: this plan has no pushes".into());
+        }
+        if case == 0 || case > n {
+            return Err(format!(
+                "--push-view counts this stage's {n} possible orientations from 1 to {n}"
+            ));
+        }
+        send(&mut app, app::Msg::PushView(Some(case - 1)));
+    }
+    Ok(render_text(&app, req.size.0, req.size.1))
+}
+
+/// Send `msg` to `app` and settle what it asks for ([`settle`]).
+pub fn send(app: &mut App, msg: app::Msg) -> Vec<app::Effect> {
+    let fx = app.update(msg);
+    settle(app, fx)
 }
 
 /// Draw `app` into a `w x h` buffer and return it as plain text (no escape

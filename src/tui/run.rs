@@ -1,6 +1,11 @@
-//! The terminal runner: input thread, animation ticks, file watcher, all on
-//! one channel of [`Msg`]s; draws after each batch of messages.
+//! The terminal runner: input, animation ticks, the file watcher and the
+//! background jobs all send [`Msg`]s on one channel; the screen is drawn
+//! after each batch. The UI thread never waits for work: jobs run on
+//! worker threads, one of each kind at a time (a newer request replaces a
+//! waiting one, and cancels the running one when its answer is no longer
+//! wanted).
 
+use std::collections::HashMap;
 use std::io;
 use std::sync::mpsc::{self, RecvTimeoutError, Sender};
 use std::time::{Duration, Instant};
@@ -9,15 +14,64 @@ use ratatui::crossterm::event::{self, DisableMouseCapture, EnableMouseCapture, E
 use ratatui::crossterm::execute;
 
 use super::app::{App, Effect, Msg};
+use super::jobs::{Cancel, Job, JobDone, JobKind};
 use super::view;
 
 /// Animation frame interval while playing.
 pub const FRAME: Duration = Duration::from_millis(33);
 
-/// Carry out an effect, reporting back as a message. The stable-push
-/// analysis runs on a worker thread (one at a time: a newer request waits,
-/// replacing an older waiting one) and answers on `tx`.
-pub fn perform(effect: Effect, tx: &Sender<Msg>, analysis: &mut Analysis) -> Option<Msg> {
+/// The background jobs: what runs and what waits, by kind.
+#[derive(Debug, Default)]
+pub struct Jobs {
+    running: HashMap<JobKind, Cancel>,
+    queued: HashMap<JobKind, Job>,
+}
+
+impl Jobs {
+    fn start(&mut self, job: Job, tx: &Sender<Msg>) {
+        let cancel = Cancel::default();
+        self.running.insert(job.kind(), cancel.clone());
+        let tx = tx.clone();
+        std::thread::spawn(move || {
+            let _ = tx.send(job.run(&cancel));
+        });
+    }
+
+    /// Start `job`, or queue it behind the running one of its kind.
+    pub fn spawn(&mut self, job: Job, tx: &Sender<Msg>) {
+        let kind = job.kind();
+        if self.running.contains_key(&kind) {
+            // A plan for an older generation is not wanted any more.
+            if kind == JobKind::Plan
+                && let Some(c) = self.running.get(&kind)
+            {
+                c.cancel();
+            }
+            self.queued.insert(kind, job);
+        } else {
+            self.start(job, tx);
+        }
+    }
+
+    /// Cancel the running job of `kind` and drop a waiting one.
+    pub fn cancel(&mut self, kind: JobKind) {
+        self.queued.remove(&kind);
+        if let Some(c) = self.running.get(&kind) {
+            c.cancel();
+        }
+    }
+
+    /// A job of `kind` answered: start the waiting one, if any.
+    pub fn finished(&mut self, kind: JobKind, tx: &Sender<Msg>) {
+        self.running.remove(&kind);
+        if let Some(job) = self.queued.remove(&kind) {
+            self.start(job, tx);
+        }
+    }
+}
+
+/// Carry out an effect, reporting back as a message when it is done here.
+pub fn perform(effect: Effect, tx: &Sender<Msg>, jobs: &mut Jobs) -> Option<Msg> {
     match effect {
         Effect::Save { path, text } => {
             let r = path
@@ -29,38 +83,13 @@ pub fn perform(effect: Effect, tx: &Sender<Msg>, analysis: &mut Analysis) -> Opt
                 Err(e) => Err(format!("cannot save {}: {e}", path.display())),
             }))
         }
-        Effect::AnalyzePushes(job) => {
-            if analysis.running {
-                analysis.queued = Some(job);
-            } else {
-                analysis.start(job, tx);
-            }
+        Effect::Spawn(job) => {
+            jobs.spawn(job, tx);
             None
         }
-    }
-}
-
-/// The stable-push analysis worker's state.
-#[derive(Debug, Default)]
-pub struct Analysis {
-    running: bool,
-    queued: Option<Box<super::app::PushJob>>,
-}
-
-impl Analysis {
-    fn start(&mut self, job: Box<super::app::PushJob>, tx: &Sender<Msg>) {
-        self.running = true;
-        let tx = tx.clone();
-        std::thread::spawn(move || {
-            let _ = tx.send(job.run());
-        });
-    }
-
-    /// An analysis came back: start the queued one, if any.
-    pub fn finished(&mut self, tx: &Sender<Msg>) {
-        self.running = false;
-        if let Some(job) = self.queued.take() {
-            self.start(job, tx);
+        Effect::Cancel(kind) => {
+            jobs.cancel(kind);
+            None
         }
     }
 }
@@ -82,9 +111,19 @@ fn spawn_input(tx: Sender<Msg>) {
     });
 }
 
+fn kind_of(done: &JobDone) -> JobKind {
+    match done {
+        JobDone::Planned { .. } => JobKind::Plan,
+        JobDone::Analysis { .. } => JobKind::Analysis,
+        JobDone::Picture { .. } => JobKind::Picture,
+        JobDone::Cancelled(k) => *k,
+    }
+}
+
 /// Run the dashboard until the user quits. `setup` gets the channel's
-/// sender (for the file watcher) before the first frame.
-pub fn run(mut app: App, setup: impl FnOnce(Sender<Msg>)) -> io::Result<()> {
+/// sender (for the file watcher) before the first frame; `first` are the
+/// effects the app asked for when it was made.
+pub fn run(mut app: App, first: Vec<Effect>, setup: impl FnOnce(Sender<Msg>)) -> io::Result<()> {
     let mut terminal = ratatui::try_init()?;
     let _ = execute!(io::stdout(), EnableMouseCapture);
     let prev = std::panic::take_hook();
@@ -96,12 +135,13 @@ pub fn run(mut app: App, setup: impl FnOnce(Sender<Msg>)) -> io::Result<()> {
         let (tx, rx) = mpsc::channel();
         spawn_input(tx.clone());
         setup(tx.clone());
-        let mut analysis = Analysis::default();
+        let mut jobs = Jobs::default();
         let size = terminal.size()?;
-        let mut first = app.update(Msg::Resize(size.width, size.height));
-        while let Some(e) = first.pop() {
-            if let Some(back) = perform(e, &tx, &mut analysis) {
-                first.extend(app.update(back));
+        let mut pending = first;
+        pending.extend(app.update(Msg::Resize(size.width, size.height)));
+        while let Some(e) = pending.pop() {
+            if let Some(back) = perform(e, &tx, &mut jobs) {
+                pending.extend(app.update(back));
             }
         }
         let mut last_tick = Instant::now();
@@ -127,14 +167,17 @@ pub fn run(mut app: App, setup: impl FnOnce(Sender<Msg>)) -> io::Result<()> {
                 last_tick = Instant::now();
             }
             for m in batch {
-                if matches!(m, Msg::PushAnalysis { .. }) {
-                    analysis.finished(&tx);
+                if let Msg::Job(done) = &m {
+                    jobs.finished(kind_of(done), &tx);
                 }
                 let mut effects = app.update(m);
                 while let Some(e) = effects.pop() {
-                    if let Some(back) = perform(e, &tx, &mut analysis) {
+                    if let Some(back) = perform(e, &tx, &mut jobs) {
                         effects.extend(app.update(back));
                     }
+                }
+                if app.quit {
+                    break;
                 }
             }
         }

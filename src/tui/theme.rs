@@ -97,11 +97,4 @@ impl Theme {
     }
 }
 
-/// The label of a possible orientation: `A`..`Z`, then `#26`...
-pub fn label(c: usize) -> String {
-    if c < 26 {
-        ((b'A' + c as u8) as char).to_string()
-    } else {
-        format!("#{c}")
-    }
-}
+pub use crate::out::label;

@@ -46,7 +46,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
                 let cell = diagram_cell(x, width) + 1;
                 push[cell] = Span::styled("=", Style::default().fg(theme.class(c)));
             }
-            let cell = diagram_cell(s - st.push, width) + 1;
+            let cell = diagram_cell(s - st.command.push, width) + 1;
             let l = label(c);
             push[cell] = Span::styled(
                 l.chars().next().unwrap_or('?').to_string(),
@@ -55,7 +55,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
         }
         caption = format!(
             "push {:+.2}° in [{:.2}°, {:.2}°]: = landing window before the catch",
-            deg(st.push),
+            deg(st.command.push),
             deg(st.range.0),
             deg(st.range.1)
         );

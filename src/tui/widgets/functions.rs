@@ -78,8 +78,8 @@ pub fn draw_push(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
             if let Some(st) = app.current_stage() {
                 // Where the current push sends each possible orientation.
                 for &j in &st.before {
-                    let x = deg360(app.pf.stable[j].angle - st.push);
-                    if let Some(to) = app.pf.push_index(app.pf.stable[j].angle - st.push) {
+                    let x = deg360(app.pf.stable[j].angle - st.command.push);
+                    if let Some(to) = app.pf.push_index(app.pf.stable[j].angle - st.command.push) {
                         let c = app.pf.class_of(j);
                         ctx.print(
                             x,

@@ -1,7 +1,6 @@
 //! The part view: the fence and its stops at the current angle, the belt,
 //! and the part in every orientation it may be in.
 
-use nalgebra::{Point2, Vector2};
 use ratatui::Frame;
 use ratatui::layout::Rect;
 use ratatui::symbols::Marker;
@@ -67,10 +66,8 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
                 TextLine::styled("belt ↓", theme.dim()),
             );
             // Fence and stops.
-            let dir = Vector2::new(scene.fence_angle.cos(), scene.fence_angle.sin());
-            let nrm = Vector2::new(-dir.y, dir.x);
-            let a = Point2::from(-dir * scene.fence_len / 2.0);
-            let bb = Point2::from(dir * scene.fence_len / 2.0);
+            let (_, nrm) = scene.fence_axes();
+            let (a, bb) = scene.fence_ends();
             ctx.draw(&Line::new(a.x, a.y, bb.x, bb.y, theme.fence()));
             for (end, stop) in [
                 (a, crate::mechanics::Stop::Left),
@@ -130,7 +127,8 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
                     ctx.draw(&Line::new(p.x, p.y, q.x, q.y, color));
                 }
                 let c = pose.center;
-                ctx.print(c.x, c.y, TextLine::styled("+", color));
+                let mark = if pose.failed.is_some() { "✗" } else { "+" };
+                ctx.print(c.x, c.y, TextLine::styled(mark, color));
                 let lx = c.x + 0.12 * r + 0.3 * r * (twins % 8) as f64;
                 let ly = c.y + 0.35 * r + 0.3 * r * (twins / 8) as f64;
                 ctx.print(lx, ly, TextLine::styled(label(pose.class), color));

@@ -12,14 +12,14 @@ use ratatui::widgets::canvas::{Canvas, Line, Points};
 use ratatui::widgets::{Block, Paragraph, Wrap};
 
 use crate::angle::{deg, out_deg};
-use crate::sim::stability::fit_aspect;
+use crate::stability::fit_aspect;
 use crate::tui::app::App;
 use crate::tui::theme::Theme;
 
 /// Draw the view into `area` (the function plots' place).
 pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
     let Some((stage, case, pic)) = &app.push_picture else {
-        let msg = if app.plan.stages.is_empty() {
+        let msg = if app.shown.as_ref().is_none_or(|s| s.trace.stages.is_empty()) {
             "stable-push view: this plan has no pushes (v: back)"
         } else {
             "stable-push view: nothing to show (v: back)"
@@ -34,9 +34,9 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
     };
     let units = &app.part.units;
     let n_cases = app
-        .plan
-        .stages
-        .get(*stage)
+        .shown
+        .as_ref()
+        .and_then(|s| s.trace.stages.get(*stage))
         .map_or(1, |s| crate::plan::members(&app.pf, &s.before).len());
     let title = format!(
         " stable push {}: {:+.1}° from {:.1}° [{}/{} o] ",
@@ -50,7 +50,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
         None => "stable".to_string(),
         Some(a) => format!("leaves at {:.1}°", deg(a)),
     };
-    let top = crate::report::speed_band(pic.least_belt_speed, pic.top_belt_speed, units);
+    let top = crate::out::speed_band(pic.least_belt_speed, pic.top_belt_speed, units);
     let footer = format!(
         " {} {units}/s: {verdict} · top {top} ",
         app.opts.machine.belt_speed

@@ -14,10 +14,21 @@ pub fn draw(f: &mut Frame, status: Rect, banner: Option<Rect>, app: &App, theme:
         .part_path
         .as_ref()
         .map_or("(bundled)".to_string(), |p| p.display().to_string());
-    let plan = match (&app.plan.failure, &app.plan.flagged) {
-        (Some(_), _) => "no plan".to_string(),
-        (_, Some((k, _))) => format!("breaks at stage {}", k + 1),
-        _ => crate::plan::stages_word(app.plan.stages.len()),
+    let plan = match &app.shown {
+        None => "planning…".to_string(),
+        Some(s) if s.failure.is_some() => "no plan".to_string(),
+        Some(s) => match s.trace.verdict.broken() {
+            Some(b) => match b.at {
+                crate::plan::replay::BreakAt::Stage(k) => format!("✗ breaks at stage {}", k + 1),
+                crate::plan::replay::BreakAt::End => "✗ breaks at the end".to_string(),
+            },
+            None => crate::plan::stages_word(s.trace.stages.len()),
+        },
+    };
+    let plan = if app.planning && app.shown.is_some() {
+        format!("{plan} · replanning…")
+    } else {
+        plan
     };
     let reload = app
         .last_reload

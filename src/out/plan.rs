@@ -1,211 +1,14 @@
-//! Reports of a part's analysis: the JSON object of `onejoc analyze --json`
-//! and its human-readable table.
+//! `onejoc plan`: the JSON object and the numbered steps.
 
 use serde::Serialize;
 
+use super::{fmt_degs, r9, sig9, speed, speed_band};
 use crate::angle::{deg, out_deg};
-use crate::mechanics::{PushFunction, diagram};
+use crate::mechanics::PushFunction;
 use crate::part::Part;
-
-/// Width of the diagram in `analyze` output.
-pub const DIAGRAM_WIDTH: usize = 74;
-
-/// One stable edge in the analysis report.
-#[derive(Debug, Serialize)]
-pub struct StableOut {
-    /// Hull edge index.
-    pub edge: usize,
-    /// Orientation, degrees in `[0, 360)`.
-    pub angle_deg: f64,
-    /// Open basin `[lo, hi]`, CCW from `lo` to `hi` (`lo > hi` when it wraps).
-    pub basin_deg: [f64; 2],
-    /// Width of the basin, degrees.
-    pub basin_width_deg: f64,
-    /// Foot of the center from the nearer edge end, as a fraction of the edge.
-    pub margin: f64,
-    /// Height of the center above the fence at rest.
-    pub radius: f64,
-}
-
-/// One metastable edge in the report.
-#[derive(Debug, Serialize)]
-pub struct MetastableOut {
-    /// Hull edge index.
-    pub edge: usize,
-    /// The edge's normal, degrees.
-    pub angle_deg: f64,
-    /// Hull vertex the foot of the center falls on.
-    pub vertex: usize,
-}
-
-/// The analysis of a part, as `onejoc analyze --json` prints it.
-#[derive(Debug, Serialize)]
-pub struct AnalysisOut {
-    /// Part name.
-    pub name: String,
-    /// Units of the coordinates.
-    pub units: String,
-    /// Center of friction.
-    pub center: [f64; 2],
-    /// Whether the center was given in the file (else the area centroid).
-    pub center_given: bool,
-    /// Area of the outline.
-    pub area: f64,
-    /// Number of outline vertices (after merging collinear ones).
-    pub outline_vertices: usize,
-    /// Number of holes.
-    pub holes: usize,
-    /// Convex hull, CCW.
-    pub hull: Vec<[f64; 2]>,
-    /// Stable edges sorted by angle.
-    pub stable: Vec<StableOut>,
-    /// Metastable edges (listed as not stable).
-    pub metastable_deg: Vec<f64>,
-    /// Metastable edges with their edge and vertex.
-    pub metastable: Vec<MetastableOut>,
-    /// Divergent orientations, sorted.
-    pub divergent_deg: Vec<f64>,
-    /// Symmetry period `360 / k`.
-    pub period_deg: f64,
-    /// Stable orientations a plan must tell apart (stable edges / k).
-    pub classes: usize,
-    /// The compact push-function diagram.
-    pub diagram: String,
-}
-
-fn r9(x: f64) -> f64 {
-    (x * 1e9).round() / 1e9
-}
-
-/// `x` to 9 significant digits: a speed of a very slow machine stays
-/// nonzero (9 decimals would round it to "none").
-fn sig9(x: f64) -> f64 {
-    if x == 0.0 || !x.is_finite() {
-        return x;
-    }
-    let e = 8 - x.abs().log10().floor() as i32;
-    let p = 10f64.powi(e);
-    if p.is_finite() {
-        (x * p).round() / p
-    } else {
-        x
-    }
-}
-
-/// Build the analysis report.
-pub fn analysis(part: &Part, pf: &PushFunction) -> AnalysisOut {
-    AnalysisOut {
-        name: part.name.clone(),
-        units: part.units.clone(),
-        center: [r9(part.center.x), r9(part.center.y)],
-        center_given: part.center_given,
-        area: r9(part.area().abs()),
-        outline_vertices: part.outline.len(),
-        holes: part.holes.len(),
-        hull: pf.hull.iter().map(|p| [p.x, p.y]).collect(),
-        stable: pf
-            .stable
-            .iter()
-            .map(|s| StableOut {
-                edge: s.edge,
-                angle_deg: out_deg(s.angle),
-                basin_deg: [out_deg(s.basin.0), out_deg(s.basin.1)],
-                basin_width_deg: r9(deg(crate::angle::ccw_dist(s.basin.0, s.basin.1))),
-                margin: r9(s.margin()),
-                radius: r9(s.radius),
-            })
-            .collect(),
-        metastable_deg: pf.metastable.iter().map(|m| out_deg(m.angle)).collect(),
-        metastable: pf
-            .metastable
-            .iter()
-            .map(|m| MetastableOut {
-                edge: m.edge,
-                angle_deg: out_deg(m.angle),
-                vertex: m.vertex,
-            })
-            .collect(),
-        divergent_deg: pf.divergent.iter().map(|d| out_deg(d.angle)).collect(),
-        period_deg: r9(deg(pf.period())),
-        classes: pf.classes(),
-        diagram: diagram(pf, DIAGRAM_WIDTH),
-    }
-}
-
-/// The human-readable analysis.
-pub fn analysis_text(a: &AnalysisOut) -> String {
-    use std::fmt::Write;
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "{} ({} vertices, hull {}, area {:.2} {}²)",
-        a.name,
-        a.outline_vertices,
-        a.hull.len(),
-        a.area,
-        a.units
-    );
-    let _ = writeln!(
-        s,
-        "center of friction ({:.4}, {:.4}) {}",
-        a.center[0],
-        a.center[1],
-        if a.center_given {
-            "(given)"
-        } else {
-            "(area centroid)"
-        }
-    );
-    let _ = writeln!(s);
-    let _ = writeln!(
-        s,
-        "  stable   edge   basin (CCW)              width   margin   height"
-    );
-    for st in &a.stable {
-        let _ = writeln!(
-            s,
-            "  {:>7.3}° {:>4}   ({:>8.3}°, {:>8.3}°)   {:>7.3}°   {:>5.3}   {:>7.3}",
-            st.angle_deg,
-            st.edge,
-            st.basin_deg[0],
-            st.basin_deg[1],
-            st.basin_width_deg,
-            st.margin,
-            st.radius
-        );
-    }
-    let _ = writeln!(s);
-    let div: Vec<String> = a.divergent_deg.iter().map(|d| format!("{d:.3}°")).collect();
-    let _ = writeln!(s, "divergent: {}", div.join(", "));
-    if a.metastable.is_empty() {
-        let _ = writeln!(s, "metastable edges: none");
-    } else {
-        for m in &a.metastable {
-            let _ = writeln!(
-                s,
-                "metastable edge {} at {:.3}°: the foot of the center falls on vertex {} (treated as not stable)",
-                m.edge, m.angle_deg, m.vertex
-            );
-        }
-    }
-    let _ = writeln!(
-        s,
-        "period: {:.3}° ({} stable edges, {} to tell apart)",
-        a.period_deg,
-        a.stable.len(),
-        a.classes
-    );
-    let _ = writeln!(s);
-    let _ = writeln!(s, "push function (x stable, | divergent, o wrap at 360°):");
-    let _ = writeln!(s, "  {}", a.diagram);
-    let _ = writeln!(
-        s,
-        "  0°{:>w$}",
-        "360°",
-        w = a.diagram.chars().count().saturating_sub(2)
-    );
-    s
-}
+use crate::plan::report::{Cycle, PlanFigures};
+use crate::plan::robust::Robustness;
+use crate::stability::PlanStability;
 
 /// One stage in the plan report.
 #[derive(Debug, Serialize)]
@@ -287,11 +90,11 @@ pub struct PlanOut {
     pub notes: Vec<String>,
     /// Cycle time at the machine's speeds.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub cycle: Option<CycleOut>,
+    pub cycle: Option<Cycle>,
     /// The plan's figures: narrowest range, smallest clearance, smallest
     /// tilt limit (degrees).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub robustness: Option<crate::plan::robust::Robustness>,
+    pub robustness: Option<Robustness>,
     /// How many shortest plans exist (robust planner).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub shortest_plans: Option<f64>,
@@ -314,7 +117,7 @@ pub struct PlanOut {
     /// Stable-push analysis at the machine's speeds: per stage, the top
     /// belt speed, the shortest fence.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub stable_push: Option<crate::sim::stability::PlanStability>,
+    pub stable_push: Option<crate::stability::PlanStability>,
 }
 
 /// One row of the length / robustness trade-off.
@@ -323,50 +126,18 @@ pub struct TradeoffRow {
     /// Plan length.
     pub stages: usize,
     /// The best figures of a plan of that length.
-    pub robustness: crate::plan::robust::Robustness,
+    pub robustness: Robustness,
 }
 
-/// Cycle time of a plan.
-#[derive(Debug, Serialize)]
-pub struct CycleOut {
-    /// Each step's time; `bound` marks upper bounds (catches, slides) as
-    /// opposed to exact fence motions.
-    pub steps: Vec<crate::sim::StepTime>,
-    /// Total, s (an upper bound).
-    pub total_s: f64,
-    /// Parts per minute at that cycle time (a lower bound).
-    pub parts_per_minute: f64,
-    /// The machine.
-    pub machine: crate::sim::Machine,
-}
-
-/// The cycle time of a plan on its options' machine.
-pub fn cycle(part: &Part, pf: &PushFunction, p: &crate::plan::Plan) -> CycleOut {
-    let m = &p.options.machine;
-    let prog = crate::sim::Program::of_plan(part, pf, p, m);
-    let steps: Vec<crate::sim::StepTime> = prog
-        .step_times(part, m)
-        .into_iter()
-        .map(|mut s| {
-            s.seconds = r9(s.seconds);
-            s
-        })
-        .collect();
-    let total: f64 = steps.iter().map(|s| s.seconds).sum();
-    CycleOut {
-        steps,
-        total_s: r9(total),
-        parts_per_minute: r9(if total > 0.0 { 60.0 / total } else { 0.0 }),
-        machine: m.clone(),
-    }
-}
-
-/// Build the plan report.
+/// The plan report: the outcome, and for a plan its figures and its
+/// stable-push analysis (both computed by the core), rounded for output.
 pub fn plan_report(
     part: &Part,
     pf: &PushFunction,
     opts: &crate::plan::PlanOptions,
     outcome: &crate::plan::PlanOutcome,
+    figures: Option<&PlanFigures>,
+    stability: Option<&PlanStability>,
 ) -> PlanOut {
     use crate::plan::{PlanOutcome, degs, sdeg};
     let mut out = PlanOut {
@@ -434,26 +205,29 @@ pub fn plan_report(
             out.final_stop = Some(p.final_tilt.stop().as_str());
             out.final_warnings = p.final_warnings.iter().map(|w| w.to_string()).collect();
             out.notes = p.notes.clone();
-            out.cycle = Some(cycle(part, pf, p));
-            if !p.stages.is_empty() {
-                let r = crate::plan::robust::robustness(pf, p);
-                out.robustness = Some(crate::plan::robust::Robustness {
-                    range_deg: r9(r.range_deg),
-                    clearance_deg: r9(r.clearance_deg),
-                    tilt_deg: r9(r.tilt_deg),
-                });
-            }
             if let Some((n, exact)) = p.shortest_plans {
                 out.shortest_plans = Some(n);
                 out.shortest_plans_exact = Some(exact);
             }
-            let pt = crate::plan::tolerance::push_tolerance(p);
-            out.push_tolerance_deg = pt.is_finite().then(|| r9(deg(pt)));
-            out.center_tolerance = Some(r9(crate::plan::tolerance::center_tolerance(pf, p, true)));
-            out.center_tolerance_pushes =
-                Some(r9(crate::plan::tolerance::center_tolerance(pf, p, false)));
-            if !p.stages.is_empty() {
-                let st = stable_push(part, pf, p);
+            if let Some(f) = figures {
+                let mut c = f.cycle.clone();
+                for st in &mut c.steps {
+                    st.seconds = r9(st.seconds);
+                }
+                c.total_s = r9(c.total_s);
+                c.parts_per_minute = r9(c.parts_per_minute);
+                out.cycle = Some(c);
+                out.robustness = f.robustness.map(|r| Robustness {
+                    range_deg: r9(r.range_deg),
+                    clearance_deg: r9(r.clearance_deg),
+                    tilt_deg: r9(r.tilt_deg),
+                });
+                out.push_tolerance_deg = f.push_tolerance.map(|t| r9(deg(t)));
+                out.center_tolerance = Some(r9(f.center_tolerance));
+                out.center_tolerance_pushes = Some(r9(f.center_tolerance_pushes));
+            }
+            if let Some(st) = stability {
+                let st = rounded(st.clone());
                 for (so, sr) in out.stages.iter_mut().zip(&st.stages) {
                     so.warnings.extend(stability_warnings(sr, &st, &part.units));
                 }
@@ -464,26 +238,8 @@ pub fn plan_report(
     out
 }
 
-/// The stable-push analysis of a plan on its options' machine, rounded
-/// for output.
-pub fn stable_push(
-    part: &Part,
-    pf: &PushFunction,
-    p: &crate::plan::Plan,
-) -> crate::sim::stability::PlanStability {
-    use crate::sim::stability::{PushStage, analyze};
-    rounded(analyze(
-        part,
-        pf,
-        &PushStage::of_plan(pf, p),
-        &p.options.machine,
-    ))
-}
-
 /// A stable-push analysis with its figures rounded for output (9 decimals).
-pub fn rounded(
-    mut st: crate::sim::stability::PlanStability,
-) -> crate::sim::stability::PlanStability {
+pub fn rounded(mut st: crate::stability::PlanStability) -> crate::stability::PlanStability {
     let r = |x: Option<f64>| x.map(r9);
     let v = |x: Option<f64>| x.map(sig9);
     for s in &mut st.stages {
@@ -505,8 +261,8 @@ pub fn rounded(
 /// One warning per orientation whose push is not stable at the machine's
 /// speeds.
 pub fn stability_warnings(
-    s: &crate::sim::stability::StageReport,
-    st: &crate::sim::stability::PlanStability,
+    s: &crate::stability::StageReport,
+    st: &crate::stability::PlanStability,
     units: &str,
 ) -> Vec<String> {
     s.cases
@@ -540,40 +296,12 @@ pub fn stability_warnings(
 }
 
 /// The stages (1-based) whose push is not stable at the machine's speeds.
-pub fn unstable_stages(st: &crate::sim::stability::PlanStability) -> Vec<String> {
+pub fn unstable_stages(st: &crate::stability::PlanStability) -> Vec<String> {
     st.stages
         .iter()
         .filter(|x| !x.stable)
         .map(|x| x.stage.to_string())
         .collect()
-}
-
-/// A top belt speed for text: none, unlimited, or the speed.
-pub fn speed(v: Option<f64>, units: &str) -> String {
-    match v {
-        None => "unlimited".to_string(),
-        Some(v) if v <= 0.0 => "none on this fence".to_string(),
-        Some(v) if v < 0.01 => format!("{v:.2e} {units}/s"),
-        Some(v) => format!("{v:.2} {units}/s"),
-    }
-}
-
-/// A top belt speed with the slowest one of its band when a slower belt
-/// fails too (a short fence): `7.30 mm/s (slowest 1.20)`.
-pub fn speed_band(least: f64, top: Option<f64>, units: &str) -> String {
-    let t = speed(top, units);
-    if least > 0.0 && least < 0.01 {
-        format!("{t} (slowest {least:.2e})")
-    } else if least > 0.0 {
-        format!("{t} (slowest {least:.2})")
-    } else {
-        t
-    }
-}
-
-fn fmt_degs(v: &[f64]) -> String {
-    let s: Vec<String> = v.iter().map(|d| format!("{d:.3}°")).collect();
-    format!("{{{}}}", s.join(", "))
 }
 
 /// The human-readable plan: a numbered list of steps.

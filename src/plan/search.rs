@@ -1,0 +1,114 @@
+//! Which planner runs, and why no plan exists when none does.
+
+use super::{Plan, PlanOptions, PlanOutcome, backchain, bfs, robust, uncertain};
+use crate::angle::deg;
+use crate::angle::round_deg;
+use crate::mechanics::PushFunction;
+
+/// Plan with the planner the options call for: breadth-first search under
+/// the paper's rule, explaining in words what would work when nothing does.
+pub fn plan(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
+    match bfs::plan_bfs(pf, opts) {
+        bfs::BfsResult::Found(p) => PlanOutcome::Plan(*p),
+        bfs::BfsResult::Exhausted { states: _ } => PlanOutcome::NotOrientable {
+            reason: explain_failure(pf, opts),
+        },
+        bfs::BfsResult::Limit { states } => PlanOutcome::SearchLimit {
+            states,
+            reason: format!(
+                "search limit reached after {states} states without a plan; raise --max-states, or plan with --min-range 0 (backchaining, polynomial)"
+            ),
+        },
+    }
+}
+
+/// The planner for interactive use and the CLI's default: backchaining
+/// (polynomial, exact, the same shortest length) for minimum range 0; the
+/// most robust shortest plan under the rule otherwise (falling back to the
+/// breadth-first search if the robust search hits its state bound).
+pub fn plan_auto(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
+    if opts.center_radius > 0.0 {
+        return uncertain::plan_for_radius(pf, opts);
+    }
+    if opts.min_range_deg == 0.0 {
+        return match backchain::plan_backchain(pf, opts) {
+            Ok(p) => PlanOutcome::Plan(p),
+            Err(_) => PlanOutcome::NotOrientable {
+                reason: explain_failure(pf, opts),
+            },
+        };
+    }
+    plan_most_robust(pf, opts)
+}
+
+/// The most robust shortest plan as a [`PlanOutcome`].
+pub fn plan_most_robust(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
+    match robust::plan_robust(pf, opts) {
+        Ok(r) => {
+            let mut p = r.plan;
+            p.shortest_plans = Some((r.shortest_plans, r.count_exact));
+            PlanOutcome::Plan(p)
+        }
+        Err(PlanOutcome::SearchLimit { .. }) => plan(pf, opts),
+        Err(other) => other,
+    }
+}
+
+/// Why no plan exists under `opts`, and what would work instead.
+pub fn explain_failure(pf: &PushFunction, opts: &PlanOptions) -> String {
+    let what = format!(
+        "no plan with pushes in {} and {}° minimum range",
+        opts.range_text(),
+        round_deg(opts.min_range_deg)
+    );
+    let mut alternatives: Vec<(String, PlanOptions)> = Vec::new();
+    let full = PlanOptions {
+        push_range_deg: [-180.0, 180.0],
+        ..opts.clone()
+    };
+    if opts.push_range_deg != [-180.0, 180.0] {
+        alternatives.push(("with the full range (-180°, 180°)".into(), full.clone()));
+    }
+    if opts.min_range_deg > 0.0 {
+        alternatives.push((
+            format!("in {} with minimum range 0°", opts.range_text()),
+            PlanOptions {
+                min_range_deg: 0.0,
+                ..opts.clone()
+            },
+        ));
+    }
+    for (label, alt) in &alternatives {
+        if let Some(p) = backchain_or_bfs(pf, alt) {
+            return format!("{what}; a {}-stage plan exists {label}", p.stages.len());
+        }
+    }
+    if opts.push_range_deg != [-180.0, 180.0] || opts.min_range_deg > 0.0 {
+        let both = PlanOptions {
+            push_range_deg: [-180.0, 180.0],
+            min_range_deg: 0.0,
+            ..opts.clone()
+        };
+        if let Some(p) = backchain_or_bfs(pf, &both) {
+            return format!(
+                "{what}; a {}-stage plan exists with the full range (-180°, 180°) and minimum range 0° (its narrowest range is {:.3}°)",
+                p.stages.len(),
+                p.stages
+                    .iter()
+                    .map(|s| deg(s.width()))
+                    .fold(f64::INFINITY, f64::min)
+            );
+        }
+    }
+    what
+}
+
+fn backchain_or_bfs(pf: &PushFunction, opts: &PlanOptions) -> Option<Plan> {
+    if opts.min_range_deg == 0.0 {
+        return backchain::plan_backchain(pf, opts).ok();
+    }
+    match bfs::plan_bfs(pf, opts) {
+        bfs::BfsResult::Found(p) => Some(*p),
+        _ => None,
+    }
+}

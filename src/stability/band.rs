@@ -1,0 +1,297 @@
+//! Searches over the belt speed and the fence length: the band of belt
+//! speeds at which pushes stay in `V_stable`, and the shortest fence.
+
+use super::rig::{Rig, push_angles};
+use crate::machine::Pivot;
+use crate::mechanics::stable_push::PushConfig;
+
+/// Relative precision of the bisections.
+const REL_TOL: f64 = 1e-6;
+
+/// The band `[lo, hi]` of `k = v / |omega|` around `k_ref`, within
+/// `[floor, cap]`, over which one push of one configuration stays in
+/// `V_stable` at every sampled angle; `None` when it is not stable at
+/// `k_ref` itself. `hi == cap` means no limit was found up to the cap.
+///
+/// Each angle is tested at the band's ends so far and bisected toward
+/// `k_ref` only where an end fails, so the band shrinks monotonically and
+/// a band can be narrowed push after push (see [`stable_band`]).
+pub fn band(
+    cfg: &PushConfig,
+    rig: &Rig,
+    push: f64,
+    k_ref: f64,
+    floor: f64,
+    cap: f64,
+) -> Option<[f64; 2]> {
+    if rig.fence < cfg.min_fence() {
+        return None;
+    }
+    band_at(
+        cfg,
+        rig,
+        push,
+        &push_angles(push),
+        k_ref,
+        [floor, cap],
+        false,
+    )
+    .ok()
+}
+
+/// [`band`] over the given fence angles, the fence already checked (and
+/// `k_ref` too when `checked`); `Err` names the first angle (index) not
+/// stable at `k_ref`.
+fn band_at(
+    cfg: &PushConfig,
+    rig: &Rig,
+    push: f64,
+    angles: &[f64],
+    k_ref: f64,
+    [floor, cap]: [f64; 2],
+    checked: bool,
+) -> Result<[f64; 2], usize> {
+    let (mut lo, mut hi) = (floor.min(k_ref), cap.max(k_ref));
+    // With a fixed pivot and the belt stopped the part turns about the
+    // joint at every angle: one test for all of them.
+    let mut stopped: Option<bool> = None;
+    for (i, &th) in angles.iter().enumerate() {
+        let ok = |k: f64| {
+            let (q, sigma) = rig.center(cfg, push, th, k);
+            cfg.stable(q, sigma)
+        };
+        if !checked && !ok(k_ref) {
+            return Err(i);
+        }
+        if hi > k_ref && !ok(hi) {
+            hi = boundary(k_ref, hi, ok);
+        }
+        if lo < k_ref {
+            let lo_ok = if lo == 0.0 && rig.pivot == Pivot::Fixed {
+                *stopped.get_or_insert_with(|| ok(0.0))
+            } else {
+                ok(lo)
+            };
+            if !lo_ok {
+                lo = boundary(k_ref, lo, ok);
+            }
+        }
+    }
+    Ok([lo, hi])
+}
+
+/// The boundary between `good`, where `ok` holds, and `bad`, where it does
+/// not, to the bisections' relative precision: its `good` side.
+fn boundary(mut good: f64, mut bad: f64, ok: impl Fn(f64) -> bool) -> f64 {
+    while (bad - good).abs() > REL_TOL * good.abs().max(bad.abs()) {
+        let mid = 0.5 * (good + bad);
+        if ok(mid) {
+            good = mid;
+        } else {
+            bad = mid;
+        }
+    }
+    good
+}
+
+/// The largest `k = v / |omega|`, up to `cap`, for which one push of one
+/// configuration stays in `V_stable` at every sampled angle for every
+/// slower belt down to a stopped one; `0` when it is unstable even with the
+/// belt stopped.
+pub fn top_k(cfg: &PushConfig, rig: &Rig, push: f64, cap: f64) -> f64 {
+    band(cfg, rig, push, 0.0, 0.0, cap).map_or(0.0, |b| b[1])
+}
+
+/// Grid ratio of the belt-speed scan of [`stable_band`].
+pub const SCAN_RATIO: f64 = 1.05;
+/// The scan's slowest nonzero `k`, in part radii (below it: a stopped belt).
+const SCAN_FLOOR_RADII: f64 = 1e-3;
+
+/// One push of one configuration, ready for the belt-speed searches.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PushCase {
+    /// The part at its stop.
+    pub cfg: PushConfig,
+    /// The push, radians.
+    pub push: f64,
+    angles: Vec<f64>,
+}
+
+impl PushCase {
+    /// Push `push` of `cfg`.
+    pub fn new(cfg: PushConfig, push: f64) -> PushCase {
+        PushCase {
+            angles: push_angles(push),
+            cfg,
+            push,
+        }
+    }
+}
+
+/// The band of belt speeds, in `k = v / |omega|` up to `cap`, over which
+/// every push of `cases` stays in `V_stable` at every sampled angle: the
+/// band around the machine's `k_machine` when every push is stable there
+/// (the band the machine runs in), else the highest band; `[lo, hi]`,
+/// `hi == cap` when no limit was found up to `cap`, `None` when no speed
+/// passes the scan. A caller that knows the band lies below some `k` (the
+/// least top of a group's members) passes it as `bound`.
+///
+/// Around the machine's speed, each angle is tested at the band's ends so
+/// far and bisected toward `k_machine` only where an end fails ([`band`]).
+/// Else the search keeps a speed `k` that no common band lies above,
+/// starting at the top. For each push in turn it finds that push's highest
+/// band at or below `k`: a scan down a geometric grid from `k` (ratio
+/// [`SCAN_RATIO`], down to a stopped belt), each point tested first at the
+/// angle that failed last, then [`band`] around the first point where the
+/// push is stable at every angle. When that band tops out below `k`, `k`
+/// drops to its top and the pushes whose bands no longer hold `k` are
+/// looked at again, until every band holds it; the answer is their
+/// intersection. When the pushes' bands all reach down to the same speeds
+/// (the usual case) each push is searched once. A band narrower than the
+/// grid can be missed.
+pub fn stable_band(
+    cases: &[PushCase],
+    rig: &Rig,
+    k_machine: f64,
+    bound: Option<f64>,
+    cap: f64,
+) -> Option<[f64; 2]> {
+    stable_band_and_machine(cases, rig, k_machine, bound, cap).0
+}
+
+/// [`stable_band`], and whether every push is stable at the machine's
+/// speed (so the band is the machine's).
+pub(crate) fn stable_band_and_machine(
+    cases: &[PushCase],
+    rig: &Rig,
+    k_machine: f64,
+    bound: Option<f64>,
+    cap: f64,
+) -> (Option<[f64; 2]>, bool) {
+    if cases.is_empty() {
+        return (Some([0.0, cap]), true);
+    }
+    if cases.iter().any(|c| rig.fence < c.cfg.min_fence()) {
+        return (None, false);
+    }
+    let r_max = cases.iter().map(|c| c.cfg.r_max).fold(0.0, f64::max);
+    let floor = SCAN_FLOOR_RADII * r_max;
+    let top = bound.map_or(cap, |b| b.min(cap));
+    // The band the machine runs in, when every push is stable at its speed.
+    let at_machine = |c: &PushCase| {
+        c.angles.iter().all(|&th| {
+            let (q, sigma) = rig.center(&c.cfg, c.push, th, k_machine);
+            c.cfg.stable(q, sigma)
+        })
+    };
+    if k_machine <= top && cases.iter().all(at_machine) {
+        let mut b = Ok([0.0, top]);
+        for c in cases {
+            b = b.and_then(|b| band_at(&c.cfg, rig, c.push, &c.angles, k_machine, b, true));
+        }
+        return (b.ok(), true);
+    }
+    // No common band reaches above `k`; it is the least top of the bands
+    // found so far, and every band found holds it or lowers it.
+    let mut k = top;
+    let mut bands: Vec<Option<[f64; 2]>> = vec![None; cases.len()];
+    let mut hints = vec![0usize; cases.len()];
+    loop {
+        let mut moved = false;
+        for (i, c) in cases.iter().enumerate() {
+            if bands[i].is_some_and(|b| b[0] <= k && k <= b[1]) {
+                continue;
+            }
+            let Some(b) = case_band_below(c, rig, k, floor, &mut hints[i]) else {
+                return (None, false);
+            };
+            bands[i] = Some(b);
+            if b[1] < k {
+                k = b[1];
+                moved = true;
+            }
+        }
+        if !moved {
+            break;
+        }
+    }
+    let lo = bands.iter().flatten().map(|b| b[0]).fold(0.0, f64::max);
+    (Some([lo, k]), false)
+}
+
+/// One push's highest band at or below `k` (its top at most `k`): the
+/// scan of [`stable_band`], with `hint` the angle that failed last.
+fn case_band_below(
+    c: &PushCase,
+    rig: &Rig,
+    k: f64,
+    floor: f64,
+    hint: &mut usize,
+) -> Option<[f64; 2]> {
+    let ok = |th: f64, k: f64| {
+        let (q, sigma) = rig.center(&c.cfg, c.push, th, k);
+        c.cfg.stable(q, sigma)
+    };
+    let mut stable_at = |k: f64| {
+        if !ok(c.angles[*hint], k) {
+            return false;
+        }
+        match c.angles.iter().position(|&th| !ok(th, k)) {
+            Some(a) => {
+                *hint = a;
+                false
+            }
+            None => true,
+        }
+    };
+    let (mut g, mut above) = (k, k);
+    loop {
+        if stable_at(g) {
+            break;
+        }
+        if g <= 0.0 {
+            return None;
+        }
+        // The band's top lies below the last grid point that failed.
+        above = g;
+        let next = g / SCAN_RATIO;
+        g = if next < floor { 0.0 } else { next };
+    }
+    band_at(&c.cfg, rig, c.push, &c.angles, g, [0.0, above], true).ok()
+}
+
+/// The shortest fence, from `floor` up to `cap`, on which the push stays in
+/// `V_stable` at every sampled angle at `k`; `None` if even `cap` is too
+/// short.
+pub fn shortest_fence(
+    cfg: &PushConfig,
+    pivot: Pivot,
+    push: f64,
+    k: f64,
+    floor: f64,
+    cap: f64,
+) -> Option<f64> {
+    let mut best = floor.max(cfg.min_fence()).max(1e-9 * cfg.r_max);
+    for th in push_angles(push) {
+        let ok = |l: f64| {
+            let rig = Rig { fence: l, pivot };
+            let (q, sigma) = rig.center(cfg, push, th, k);
+            cfg.stable(q, sigma)
+        };
+        if ok(best) {
+            continue;
+        }
+        if best >= cap {
+            return None;
+        }
+        let mut hi = (best * 2.0).min(cap);
+        while !ok(hi) {
+            if hi >= cap {
+                return None;
+            }
+            hi = (hi * 2.0).min(cap);
+        }
+        best = boundary(hi, best, ok);
+    }
+    Some(best)
+}

@@ -1,0 +1,206 @@
+//! Work slower than a frame, done off the UI thread (after gitui's
+//! `asyncgit`): planning (or replaying a saved plan, with its simulated
+//! runs), the stable-push analysis, and the stable-push view's picture.
+//! Each job carries the generation of the plan it is for; an answer for an
+//! older plan is dropped. The runner keeps one job of each kind running
+//! and at most one waiting (a newer request replaces it).
+
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+use super::model::Shown;
+use super::msg::Msg;
+use crate::machine::Machine;
+use crate::mechanics::PushFunction;
+use crate::part::Part;
+use crate::plan::PlanOptions;
+use crate::plan::file::PlanFile;
+use crate::stability::{PlanStability, PushPicture, PushStage};
+
+/// A flag a job checks to stop early (set when its answer is no longer
+/// wanted).
+#[derive(Debug, Clone, Default)]
+pub struct Cancel(Arc<AtomicBool>);
+
+impl Cancel {
+    /// Ask the job to stop.
+    pub fn cancel(&self) {
+        self.0.store(true, Ordering::Relaxed);
+    }
+
+    /// Whether it was asked to.
+    pub fn is_cancelled(&self) -> bool {
+        self.0.load(Ordering::Relaxed)
+    }
+}
+
+/// What kind of work a job is (one of each runs at a time).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum JobKind {
+    /// Planning or replaying.
+    Plan,
+    /// The stable-push analysis.
+    Analysis,
+    /// The stable-push view's picture.
+    Picture,
+}
+
+/// Plan the part (or replay the saved plan) and simulate the runs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlanJob {
+    /// The plan it is for.
+    pub generation: u64,
+    /// The part.
+    pub part: Part,
+    /// Its push function.
+    pub pf: PushFunction,
+    /// The planner's options.
+    pub opts: PlanOptions,
+    /// A saved plan to replay instead, with its path.
+    pub saved: Option<(PathBuf, PlanFile)>,
+    /// The part file's digest.
+    pub part_sha256: String,
+}
+
+/// The stable-push analysis of the plan on screen.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AnalysisJob {
+    /// The plan it is for.
+    pub generation: u64,
+    /// The part.
+    pub part: Part,
+    /// Its push function.
+    pub pf: PushFunction,
+    /// The pushes.
+    pub stages: Vec<PushStage>,
+    /// The machine.
+    pub machine: Machine,
+}
+
+/// The stable-push view's picture of one push and orientation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PictureJob {
+    /// The plan it is for.
+    pub generation: u64,
+    /// The stage (0-based).
+    pub stage: usize,
+    /// Which possible orientation of the stage (index into its members).
+    pub case: usize,
+    /// The part.
+    pub part: Part,
+    /// Its push function.
+    pub pf: PushFunction,
+    /// The push.
+    pub push: PushStage,
+    /// The stable edge of the orientation.
+    pub stable: usize,
+    /// The machine.
+    pub machine: Machine,
+    /// Region map grid.
+    pub grid: (usize, usize),
+    /// Aspect to frame the picture to.
+    pub aspect: Option<f64>,
+    /// The terminal size it was framed for.
+    pub size: (u16, u16),
+}
+
+/// A job.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Job {
+    /// Planning.
+    Plan(Box<PlanJob>),
+    /// The stable-push analysis.
+    Analysis(Box<AnalysisJob>),
+    /// A picture.
+    Picture(Box<PictureJob>),
+}
+
+/// A job's answer.
+#[derive(Debug, Clone, PartialEq)]
+pub enum JobDone {
+    /// The plan on screen.
+    Planned {
+        /// For which plan.
+        generation: u64,
+        /// It.
+        shown: Box<Shown>,
+    },
+    /// The stable-push analysis.
+    Analysis {
+        /// For which plan.
+        generation: u64,
+        /// It.
+        report: Box<PlanStability>,
+    },
+    /// A stable-push picture.
+    Picture {
+        /// For which plan.
+        generation: u64,
+        /// Its stage.
+        stage: usize,
+        /// Its orientation's index.
+        case: usize,
+        /// The size it was framed for.
+        size: (u16, u16),
+        /// It.
+        picture: Box<PushPicture>,
+    },
+    /// The job was cancelled.
+    Cancelled(JobKind),
+}
+
+impl Job {
+    /// Its kind.
+    pub fn kind(&self) -> JobKind {
+        match self {
+            Job::Plan(_) => JobKind::Plan,
+            Job::Analysis(_) => JobKind::Analysis,
+            Job::Picture(_) => JobKind::Picture,
+        }
+    }
+
+    /// Do it (on the calling thread), as the message that carries the
+    /// answer.
+    pub fn run(self, cancel: &Cancel) -> Msg {
+        let done = match self {
+            Job::Plan(j) => {
+                let shown = Shown::new(
+                    &j.part,
+                    &j.pf,
+                    &j.opts,
+                    j.saved.as_ref().map(|s| &s.1),
+                    &j.part_sha256,
+                );
+                JobDone::Planned {
+                    generation: j.generation,
+                    shown: Box::new(shown),
+                }
+            }
+            Job::Analysis(j) => JobDone::Analysis {
+                generation: j.generation,
+                report: Box::new(crate::stability::analyze_on(
+                    &j.part, &j.pf, &j.stages, &j.machine, 1,
+                )),
+            },
+            Job::Picture(j) => JobDone::Picture {
+                generation: j.generation,
+                stage: j.stage,
+                case: j.case,
+                size: j.size,
+                picture: Box::new(crate::stability::push_picture(
+                    &j.part, &j.pf, &j.push, j.stable, &j.machine, j.grid, j.aspect,
+                )),
+            },
+        };
+        if cancel.is_cancelled() {
+            let kind = match &done {
+                JobDone::Planned { .. } => JobKind::Plan,
+                JobDone::Analysis { .. } => JobKind::Analysis,
+                _ => JobKind::Picture,
+            };
+            return Msg::Job(JobDone::Cancelled(kind));
+        }
+        Msg::Job(done)
+    }
+}
