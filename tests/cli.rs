@@ -351,9 +351,15 @@ fn save_then_check_then_change_the_part() {
 }
 
 #[test]
-fn default_part_parses_and_no_args_prints_it() {
-    let _ = onejoc::default_part();
-    assert!(onejoc::part::parse_part("x", onejoc::DEFAULT_PART_TOML, "x").is_ok());
+fn the_bundled_part_is_the_papers_right_triangle() {
+    // Parsed from the bundled text, not the fallback built in code.
+    let p = onejoc::part::parse_part("x", onejoc::DEFAULT_PART_TOML, "x").unwrap();
+    assert_eq!(p, onejoc::default_part());
+    assert_eq!(p.name, "right triangle");
+    // Legs 60 and 30, the center of friction at the centroid (20, 10).
+    let v: Vec<[f64; 2]> = p.outline.iter().map(|q| [q.x, q.y]).collect();
+    assert_eq!(v, vec![[0.0, 0.0], [60.0, 0.0], [0.0, 30.0]]);
+    assert_eq!([p.center.x, p.center.y], [20.0, 10.0]);
 }
 
 #[test]

@@ -621,3 +621,44 @@ fn plans_for_a_center_radius_hold_for_sampled_centers_and_say_the_largest_radius
     };
     assert!(reason.contains("a plan exists up to"), "{reason}");
 }
+
+/// The triangle's plan by hand (the paper's Figures 11-14). Its stable
+/// orientations are the edge normals: the hypotenuse from (60, 0) to
+/// (0, 30) faces atan2(60, 30) = 63.435°, the legs 180° and 270°; its
+/// divergent orientations point from the centroid (20, 10) to the
+/// vertices: (-20, 20) at 135°, (-20, -10) at 206.565°, (40, -10) at
+/// 345.964°. From all three, the cut points `s - d` in (-180°, 180°) are
+/// -165.964, -143.130, -75.964, -71.565, -26.565, 45, 63.435, 77.471 and
+/// 135; a push in (63.435°, 77.471°) sends 63.435° to 353° and 180° to
+/// 109.5° (both in the basin (345.964°, 135°)) and 270° to 199.5° (in
+/// (135°, 206.565°)): {63.435°, 180°} after the first catch.
+#[test]
+fn the_triangles_plan_by_hand() {
+    let (_, pf) = load("right_triangle");
+    let all: Vec<usize> = (0..3).collect();
+    let cuts: Vec<f64> =
+        equivalence_ranges(&pf, &all, (-std::f64::consts::PI, std::f64::consts::PI))
+            .iter()
+            .skip(1)
+            .map(|r| deg(r.0))
+            .collect();
+    let by_hand = [
+        -165.964, -143.130, -75.964, -71.565, -26.565, 45.0, 63.435, 77.471, 135.0,
+    ];
+    assert_eq!(cuts.len(), by_hand.len());
+    for (c, h) in cuts.iter().zip(by_hand) {
+        assert!((c - h).abs() < 1e-3, "{cuts:?}");
+    }
+    let p = the_plan(&pf, &PlanOptions::default());
+    let s = &p.stages[0];
+    assert!((deg(s.range.0) - 63.435).abs() < 1e-3 && (deg(s.range.1) - 77.471).abs() < 1e-3);
+    let after: Vec<f64> = s.after.iter().map(|&j| deg(pf.stable[j].angle)).collect();
+    assert!(
+        after.len() == 2 && (after[0] - 63.435).abs() < 1e-3 && (after[1] - 180.0).abs() < 1e-9
+    );
+    // The paper's Figure 14 plan uses the right half of the fence only and
+    // also takes two stages; the first stage needs no other range.
+    let right = the_plan(&pf, &PlanOptions::with_preset(Preset::Right));
+    assert_eq!(right.stages.len(), 2);
+    assert!((deg(right.stages[0].range.0) - 63.435).abs() < 1e-3);
+}

@@ -613,6 +613,15 @@ fn readme_frames_are_what_render_draws() {
             3,
             Some(2),
         ),
+        (
+            "assets/debugger_breaking.txt",
+            saved_init(
+                "plans/right_triangle.toml",
+                Some(Path::new("tests/parts/triangle_moved_vertex.toml")),
+            ),
+            2,
+            None,
+        ),
     ] {
         let frame = render_frame(
             i,
@@ -633,5 +642,74 @@ fn readme_frames_are_what_render_draws() {
             readme.contains(frame.trim_end()),
             "README does not show {file}"
         );
+    }
+}
+
+/// The part view draws the simulator's runs: each pose is where
+/// `sim::run` from that run's start puts the part at that instant of the
+/// program (what `simulate --replay` prints for that start), and at rest
+/// at the end of each step the part lies where the mechanics say.
+#[test]
+fn the_part_view_draws_the_simulators_motion() {
+    use onejoc::sim::{Perturbation, Program, run};
+    use onejoc::tui::scene::Scene;
+    let a = app("right_triangle");
+    let shown = a.shown.as_ref().unwrap();
+    let file_free = Program::of_plan(
+        &a.part,
+        &a.pf,
+        shown.plan.as_ref().unwrap(),
+        &a.opts.machine,
+    );
+    let m = &a.opts.machine;
+    for (i, r) in shown.runs.iter().enumerate() {
+        // The same start, run again, independently of the dashboard.
+        let again = run(
+            &a.part,
+            &a.pf,
+            &file_free,
+            m,
+            r.start,
+            &Perturbation::default(),
+            true,
+        );
+        assert_eq!(again.events, r.run.events, "run {i}");
+        assert!(again.failure.is_none());
+        let track = again.track.unwrap();
+        for step in 0..a.steps().len() {
+            for phase in [0.0, 0.3, 0.7, 1.0] {
+                // Each run is drawn, or another run in the very same pose.
+                let sc = Scene::at(&a, step, phase);
+                let want = track
+                    .pose_at(&a.pf, &m.pivot, sc.time, sc.fence_angle)
+                    .unwrap();
+                assert!(
+                    sc.poses
+                        .iter()
+                        .any(|p| (p.center - want.center).norm() < 1e-9
+                            && onejoc::angle::circ_dist(p.rot, want.rot) < 1e-9),
+                    "step {step} {phase}"
+                );
+            }
+            // At rest the part sits on the fence at its resting edge's
+            // height: r(theta) above the fence at the fence's angle.
+            let sc = Scene::at(&a, step, 1.0);
+            let want = track
+                .pose_at(&a.pf, &m.pivot, sc.time, sc.fence_angle)
+                .unwrap();
+            let pose = sc
+                .poses
+                .iter()
+                .find(|p| (p.center - want.center).norm() < 1e-9)
+                .unwrap();
+            let e = pose.resting.expect("flush at the end of every step");
+            let j = a.pf.stable.iter().position(|s| s.edge == e).unwrap();
+            let (dir, nrm) = sc.fence_axes();
+            let (left, _) = sc.fence_ends();
+            let height = (pose.center - left).dot(&nrm);
+            assert!((height - a.pf.stable[j].radius).abs() < 1e-9, "step {step}");
+            let along = (pose.center - left).dot(&dir);
+            assert!(along > 0.0 && along < sc.fence_len, "on the fence");
+        }
     }
 }

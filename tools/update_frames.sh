@@ -7,16 +7,18 @@ cargo build --release -q
 ./target/release/onejoc render parts/right_triangle.toml --step 4 --size 100x32 > assets/triangle_step4_catch.txt
 ./target/release/onejoc render parts/octagon.toml --step 1 --size 100x32 > assets/octagon_step1.txt
 ./target/release/onejoc render parts/right_triangle.toml --step 3 --push-view 2 --size 100x32 > assets/triangle_push_view.txt
+./target/release/onejoc render tests/parts/triangle_moved_vertex.toml --plan plans/right_triangle.toml --step 2 --size 100x32 > assets/debugger_breaking.txt
 python3 - <<'PY'
 import re
 r = open("README.md").read()
+# Each frame block: a marker, a text fence (optionally opening with the
+# "$ onejoc ..." line that made it), the frame, the closing fence.
 def fill(m):
-    path, prefix = m.group(1), m.group(2)
-    body = open(path).read().rstrip("\n")
-    return f"<!-- frame: {path} -->\n```text\n{prefix}{body}\n```\n<!-- /frame -->"
-r = re.sub(r"<!-- frame: (\S+) -->\n```text\n(\$ [^\n]*\n)?.*?\n```\n<!-- /frame -->",
-           lambda m: fill(type("M", (), {"group": lambda self, i: (m.group(1), m.group(2) or "")[i - 1]})()),
-           r, flags=re.S)
+    path, body = m.group(1), m.group(2)
+    prefix = body.split("\n", 1)[0] + "\n" if body.startswith("$ ") else ""
+    frame = open(path).read().rstrip("\n")
+    return f"<!-- frame: {path} -->\n```text\n{prefix}{frame}\n```\n<!-- /frame -->"
+r = re.sub(r"<!-- frame: (\S+) -->\n```text\n(.*?)```\n<!-- /frame -->", fill, r, flags=re.S)
 open("README.md", "w").write(r)
 PY
 ./target/release/onejoc export parts/right_triangle.toml --out assets/triangle > /dev/null

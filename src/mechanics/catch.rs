@@ -234,6 +234,17 @@ pub fn catch_bound(pf: &PushFunction, part: &Part, theta0: f64) -> Option<f64> {
 /// sign of `r'` (the moment of the contact force), until an edge is flush
 /// (`r'` changes sign). Returns the final orientation and `Y`.
 pub fn catch_numeric(pf: &PushFunction, theta0: f64, rho: f64, dy: f64) -> (f64, f64) {
+    catch_numeric_until(pf, theta0, rho, dy, f64::INFINITY)
+}
+
+/// [`catch_numeric`] stopped early once the fence has advanced `y_max`.
+pub fn catch_numeric_until(
+    pf: &PushFunction,
+    theta0: f64,
+    rho: f64,
+    dy: f64,
+    y_max: f64,
+) -> (f64, f64) {
     let r1 = |th: f64| {
         let v = pf.hull[pf.support_vertex(th)] - pf.center;
         v.dot(&Vector2::new(-th.sin(), th.cos()))
@@ -243,7 +254,7 @@ pub fn catch_numeric(pf: &PushFunction, theta0: f64, rho: f64, dy: f64) -> (f64,
     let s0 = r1(th).signum();
     for _ in 0..50_000_000 {
         let d = r1(th);
-        if d.signum() != s0 || d == 0.0 {
+        if d.signum() != s0 || d == 0.0 || y >= y_max {
             break;
         }
         let p = d.abs();
@@ -287,33 +298,6 @@ mod tests {
                 "start {start}: {th} vs {half}"
             );
         }
-    }
-
-    /// Euler steps of `d(theta) = p / (p^2 + rho^2) dY` for an advance of
-    /// `y_end`.
-    fn catch_numeric_until(
-        pf: &PushFunction,
-        theta0: f64,
-        rho: f64,
-        dy: f64,
-        y_end: f64,
-    ) -> (f64, f64) {
-        let r1 = |th: f64| {
-            let v = pf.hull[pf.support_vertex(th)] - pf.center;
-            v.dot(&Vector2::new(-th.sin(), th.cos()))
-        };
-        let (mut th, mut y) = (theta0, 0.0);
-        let s0 = r1(th).signum();
-        while y < y_end {
-            let d = r1(th);
-            if d.signum() != s0 || d == 0.0 {
-                break;
-            }
-            let p = d.abs();
-            th -= s0 * p / (p * p + rho * rho) * dy;
-            y += dy;
-        }
-        (th, y)
     }
 
     #[test]

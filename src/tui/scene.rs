@@ -88,7 +88,7 @@ impl Scene {
             let Some(p) = track.pose_at(pf, &sc.pivot, sc.time, sc.fence_angle) else {
                 continue;
             };
-            sc.poses.push(Pose {
+            let pose = Pose {
                 run: i,
                 class: p.toward.map_or(r.class, |j| pf.class_of(j)),
                 center: p.center,
@@ -97,7 +97,18 @@ impl Scene {
                 failed: track
                     .failed
                     .and_then(|(_, at, f)| (sc.time >= at).then_some(f)),
-            });
+            };
+            // Runs that have come to the same pose (at a stop, after a
+            // catch that merged them) are drawn once.
+            let same = |q: &Pose| {
+                q.class == pose.class
+                    && q.failed == pose.failed
+                    && (q.center - pose.center).norm() <= 1e-6 * sc.rmax
+                    && crate::angle::circ_dist(q.rot, pose.rot) <= 1e-9
+            };
+            if !sc.poses.iter().any(same) {
+                sc.poses.push(pose);
+            }
         }
         sc
     }
