@@ -85,7 +85,14 @@ impl Scene {
         };
         for (i, r) in shown.runs.iter().enumerate() {
             let Some(track) = &r.run.track else { continue };
-            let Some(p) = track.pose_at(pf, &sc.pivot, sc.time, sc.fence_angle) else {
+            // A run that failed stays where it failed on the fence,
+            // marked, until the end of that step; then it is out of the
+            // plan (the model cannot say where a part that pivots goes).
+            if track.failed.is_some_and(|(s, _, _)| step > s) {
+                continue;
+            }
+            let t = track.failed.map_or(sc.time, |(_, at, _)| sc.time.min(at));
+            let Some(p) = track.pose_at(pf, &sc.pivot, t, sc.fence_angle) else {
                 continue;
             };
             let pose = Pose {
