@@ -25,6 +25,10 @@ pub struct Cli {
     /// mounts, some containers).
     #[arg(long)]
     pub poll: bool,
+    /// Colors for a dark or a light terminal, or none (NO_COLOR also turns
+    /// them off).
+    #[arg(long, value_enum, default_value_t = onejoc::tui::theme::Palette::Dark)]
+    pub theme: onejoc::tui::theme::Palette,
     #[command(flatten)]
     pub opts: PlanArgs,
 }
@@ -63,6 +67,10 @@ pub enum Command {
         /// Also show the best robustness of plans up to K stages longer.
         #[arg(long, value_name = "K")]
         extra_stages: Option<usize>,
+        /// Replace files that exist (without it, an existing file is an
+        /// error and stays as it was).
+        #[arg(long)]
+        force: bool,
     },
     /// Run a plan many times from random starts in the kinematic simulator.
     Simulate {
@@ -140,13 +148,18 @@ pub enum Command {
         /// Picture format: svg, or png (rendered from the SVG at twice its size).
         #[arg(long, default_value = "svg")]
         format: String,
+        /// Replace files that exist (without it, an existing file is an
+        /// error and stays as it was).
+        #[arg(long)]
+        force: bool,
+
         #[command(flatten)]
         opts: PlanArgs,
     },
-    /// Import a part from a CAD outline (SVG): the largest closed outline is
-    /// the part, closed outlines inside it are holes.
+    /// Import a part from a CAD outline (SVG or DXF): the largest closed
+    /// outline is the part, closed outlines inside it are holes.
     Import {
-        /// The SVG file.
+        /// The SVG or DXF file.
         file: PathBuf,
         /// Keep only the group (layer) with this id or label.
         #[arg(long, value_name = "NAME")]
@@ -160,6 +173,10 @@ pub enum Command {
         /// Write the part file here (default: print it).
         #[arg(short = 'o', long = "out", value_name = "PART.toml")]
         out: Option<PathBuf>,
+        /// Replace files that exist (without it, an existing file is an
+        /// error and stays as it was).
+        #[arg(long)]
+        force: bool,
     },
     /// Re-execute a saved plan against the current part file.
     ///

@@ -6,6 +6,7 @@
 
 pub mod angle;
 pub mod diag;
+pub mod files;
 pub mod geom;
 pub mod machine;
 pub mod mechanics;

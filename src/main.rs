@@ -22,6 +22,7 @@ use onejoc::plan::{Plan, PlanOptions, PlanOutcome, backchain};
 use onejoc::sim::Program;
 use onejoc::stability::PushStage;
 use onejoc::tui::app::{App, Init, Msg};
+use onejoc::tui::theme::Palette;
 
 mod cli;
 
@@ -74,8 +75,9 @@ fn out(s: &str) -> Result<(), Failure> {
     }
 }
 
-fn write_file(path: &Path, bytes: impl AsRef<[u8]>) -> Result<(), Failure> {
-    std::fs::write(path, bytes).map_err(|e| msg(format!("{}: cannot write: {e}", path.display())))
+/// Write a file atomically; an existing one only with `--force`.
+fn write_file(path: &Path, bytes: impl AsRef<[u8]>, force: bool) -> Result<(), Failure> {
+    onejoc::files::write(path, bytes.as_ref(), force).map_err(|e| msg(e.to_string()))
 }
 
 fn push_function(part: &Part, path: &Path) -> Result<PushFunction, Failure> {
@@ -213,6 +215,7 @@ fn import_cmd(
     scale: f64,
     tol: f64,
     dest: Option<&Path>,
+    force: bool,
 ) -> Result<(), Failure> {
     use onejoc::part::import;
     if !(scale.is_finite() && scale > 0.0 && tol.is_finite() && tol > 0.0) {
@@ -240,7 +243,7 @@ fn import_cmd(
     let pf = PushFunction::from_part(&part).ok();
     err_out(&out::import::summary(&shown, &imp, &part, pf.as_ref()));
     match dest {
-        Some(d) => write_file(d, toml),
+        Some(d) => write_file(d, toml, force),
         None => out(&toml),
     }
 }
@@ -251,6 +254,7 @@ fn export_cmd(
     dir: &Path,
     format: &str,
     args: &PlanArgs,
+    force: bool,
 ) -> Result<(), Failure> {
     if format != "svg" && format != "png" {
         return Err(msg(format!(
@@ -282,16 +286,26 @@ fn export_cmd(
         limiting: limiting.as_ref(),
         machine: &machine,
     });
-    std::fs::create_dir_all(dir).map_err(|e| msg(format!("{}: {e}", dir.display())))?;
-    let mut written = String::new();
+    let mut files = Vec::new();
     for (name, svg) in out::export::pictures(&part, &pf, plan) {
-        let (path, bytes) = if format == "png" {
+        files.push(if format == "png" {
             let png = out::export::svg_to_png(&svg).map_err(|e| msg(format!("{name}: {e}")))?;
             (dir.join(name.replace(".svg", ".png")), png)
         } else {
             (dir.join(&name), svg.into_bytes())
-        };
-        write_file(&path, bytes)?;
+        });
+    }
+    // All or nothing: no picture is replaced without --force.
+    if !force && let Some((p, _)) = files.iter().find(|(p, _)| p.exists()) {
+        return Err(msg(format!(
+            "{} exists (use --force to replace the pictures in {})",
+            p.display(),
+            dir.display()
+        )));
+    }
+    let mut written = String::new();
+    for (path, bytes) in files {
+        write_file(&path, bytes, true)?;
         written.push_str(&format!("wrote {}\n", path.display()));
     }
     if trace.is_none() {
@@ -305,7 +319,7 @@ fn write_trajectory(
     pf: &PushFunction,
     trace: &Trace,
     m: &onejoc::machine::Machine,
-    dest: &Path,
+    (dest, force): (&Path, bool),
     rate: f64,
 ) -> Result<(), Failure> {
     if !(rate.is_finite() && rate > 0.0 && rate <= 10_000.0) {
@@ -324,9 +338,10 @@ fn write_trajectory(
     } else {
         out::trajectory::csv(&rows)
     };
-    write_file(dest, text)
+    write_file(dest, text, force)
 }
 
+#[allow(clippy::too_many_arguments)]
 fn plan_cmd(
     path: &Path,
     args: &PlanArgs,
@@ -335,6 +350,7 @@ fn plan_cmd(
     traj: Option<&Path>,
     rate: f64,
     extra: Option<usize>,
+    force: bool,
 ) -> Result<(), Failure> {
     let part = load_part(path)?;
     let pf = push_function(&part, path)?;
@@ -387,13 +403,13 @@ fn plan_cmd(
         let text = file
             .to_toml()
             .map_err(|e| msg(format!("cannot write the plan: {e}")))?;
-        write_file(dest, text)?;
+        write_file(dest, text, force)?;
         if !json {
             err_out(&format!("saved {}\n", dest.display()));
         }
     }
     if let (Some(dest), Some(t)) = (traj, &trace) {
-        write_trajectory(&part, &pf, t, m, dest, rate)?;
+        write_trajectory(&part, &pf, t, m, (dest, force), rate)?;
     }
     out(&if json {
         out::json(&rep)
@@ -437,25 +453,50 @@ fn check_cmd(
 }
 
 /// The dashboard's start for a part (or the bundled one) and an optional
-/// plan file.
+/// plan file. A part or plan file that cannot be read is not the end: the
+/// dashboard opens and waits for a good save (the error on its banner).
 fn dashboard_init(
     part_arg: Option<&Path>,
     plan_arg: Option<&Path>,
     args: &PlanArgs,
-    color: bool,
+    palette: Palette,
 ) -> Result<Init, Failure> {
-    let saved = match plan_arg {
-        Some(p) => Some((p.to_path_buf(), load_plan(p)?)),
-        None => None,
+    let (saved, plan_error) = match plan_arg {
+        Some(p) => match load_plan(p) {
+            Ok(f) => (Some((p.to_path_buf(), f)), None),
+            Err(e) => (None, Some(format!("error: {}", e.one_line()))),
+        },
+        None => (None, None),
     };
-    let part_path: Option<PathBuf> = match (part_arg, &saved) {
-        (Some(p), _) => Some(p.to_path_buf()),
-        (None, Some((pp, f))) => Some(onejoc::plan::file::part_path_of(pp, &f.part)),
-        (None, None) => None,
+    let part_path: Option<PathBuf> = match (part_arg, &saved, plan_arg) {
+        (Some(p), _, _) => Some(p.to_path_buf()),
+        (None, Some((pp, f)), _) => Some(onejoc::plan::file::part_path_of(pp, &f.part)),
+        // A plan that cannot be read still names its part, as a rule.
+        (None, None, Some(pp)) => {
+            let text = std::fs::read_to_string(pp).unwrap_or_default();
+            match onejoc::plan::file::part_named_in(&text) {
+                Some(rel) => Some(onejoc::plan::file::part_path_of(pp, &rel)),
+                None => {
+                    return Err(msg(format!(
+                        "{}: cannot read the plan or the part it names; give the part too: onejoc PART --plan {}",
+                        pp.display(),
+                        pp.display()
+                    )));
+                }
+            }
+        }
+        (None, None, None) => None,
     };
-    let (part, text) = match &part_path {
-        Some(p) => (load_part(p)?, std::fs::read_to_string(p).ok()),
-        None => (onejoc::default_part(), None),
+    let (part, text, part_error) = match &part_path {
+        Some(p) => match load_part(p) {
+            Ok(part) => (part, std::fs::read_to_string(p).ok(), None),
+            Err(e) => (
+                onejoc::default_part(),
+                None,
+                Some(format!("error: {}", e.one_line())),
+            ),
+        },
+        None => (onejoc::default_part(), None, None),
     };
     let opts = match &saved {
         Some((_, f)) => args.over_saved(&f.options),
@@ -468,8 +509,11 @@ fn dashboard_init(
         part_text: text,
         opts,
         saved,
+        plan_path: plan_arg.map(Path::to_path_buf),
         center_from_file: args.center_radius.is_none(),
-        color,
+        palette,
+        part_error,
+        plan_error,
     })
 }
 
@@ -481,7 +525,11 @@ fn render_cmd(
     push_view: Option<usize>,
     args: &PlanArgs,
 ) -> Result<(), Failure> {
-    let init = dashboard_init(part, plan, args, false)?;
+    let init = dashboard_init(part, plan, args, Palette::Plain)?;
+    // A frame for a file that cannot be read is an error here.
+    if let Some(e) = init.part_error.as_ref().or(init.plan_error.as_ref()) {
+        return Err(msg(e.trim_start_matches("error: ")));
+    }
     let req = onejoc::tui::FrameRequest {
         step,
         phase,
@@ -497,10 +545,14 @@ fn dashboard(cli: &Cli) -> Result<ExitCode, Failure> {
             "the dashboard needs a terminal (stdout is not one); for a frame as text use `onejoc render PART`",
         ));
     }
-    let color = std::env::var_os("NO_COLOR").is_none();
-    let init = dashboard_init(cli.part.as_deref(), cli.plan.as_deref(), &cli.opts, color)?;
+    let palette = if std::env::var_os("NO_COLOR").is_some() {
+        Palette::Plain
+    } else {
+        cli.theme
+    };
+    let init = dashboard_init(cli.part.as_deref(), cli.plan.as_deref(), &cli.opts, palette)?;
     let watch_part = init.part_path.clone();
-    let watch_plan = init.saved.as_ref().map(|s| s.0.clone());
+    let watch_plan = init.plan_path.clone();
     let (app, fx) = App::new(init).map_err(Failure::Message)?;
     let poll = cli.poll;
     let mut watchers = Vec::new();
@@ -525,6 +577,7 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
             trajectory,
             sample_rate,
             extra_stages,
+            force,
         }) => plan_cmd(
             &part,
             &opts,
@@ -533,6 +586,7 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
             trajectory.as_deref(),
             sample_rate,
             extra_stages,
+            force,
         )
         .map(|_| ExitCode::SUCCESS),
         Some(Command::Simulate {
@@ -575,16 +629,32 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
             scale,
             tolerance,
             out: dest,
-        }) => import_cmd(&file, layer.as_deref(), scale, tolerance, dest.as_deref())
-            .map(|_| ExitCode::SUCCESS),
+            force,
+        }) => import_cmd(
+            &file,
+            layer.as_deref(),
+            scale,
+            tolerance,
+            dest.as_deref(),
+            force,
+        )
+        .map(|_| ExitCode::SUCCESS),
         Some(Command::Export {
             part,
             plan,
             out,
             format,
             opts,
-        }) => export_cmd(part.as_deref(), plan.as_deref(), &out, &format, &opts)
-            .map(|_| ExitCode::SUCCESS),
+            force,
+        }) => export_cmd(
+            part.as_deref(),
+            plan.as_deref(),
+            &out,
+            &format,
+            &opts,
+            force,
+        )
+        .map(|_| ExitCode::SUCCESS),
         Some(Command::Render {
             part,
             step,

@@ -430,12 +430,12 @@ fn render_rejects_bad_arguments() {
             .unwrap(),
     );
     let text = String::from_utf8_lossy(&bundled);
-    assert!(text.contains("right triangle — (bundled)"), "{text}");
+    assert!(text.contains("│ (bundled)"), "{text}");
     // The same frame but for the file name in the status bar.
     let strip = |b: &[u8]| {
         String::from_utf8_lossy(b)
             .lines()
-            .take(39)
+            .take(38)
             .collect::<Vec<_>>()
             .join("\n")
     };
@@ -882,4 +882,92 @@ fn render_shows_the_stable_push_view() {
         .unwrap();
     assert_eq!(bad.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("from 1"));
+}
+
+/// Issue 14's smaller defects: an error report into a closed pipe is not a
+/// panic (exit 101); a file that cannot be read has no `:0:0:`; a part
+/// file given to `check` says what it is; writes do not replace files
+/// without --force.
+#[test]
+fn error_reports_and_writes_behave() {
+    let dir = tempfile::tempdir().unwrap();
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "vertices = [[0, 0], [60, 0]]\n").unwrap();
+    // stderr closed before the report is written: 5 runs, never 101.
+    for _ in 0..5 {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_onejoc"))
+            .arg("analyze")
+            .arg(&bad)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .and_then(|mut c| {
+                drop(c.stderr.take());
+                c.wait()
+            })
+            .unwrap();
+        assert_eq!(out.code(), Some(1));
+    }
+    // A missing file: its name and why, no position.
+    let out = onejoc().args(["analyze", "nope.toml"]).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(!err.contains(":0:0"), "{err}");
+    assert!(
+        err.contains("nope.toml") && err.contains("cannot read the part file"),
+        "{err}"
+    );
+    // check on a part file.
+    let out = onejoc()
+        .args(["check", "parts/octagon.toml"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(err.contains("this is a part file"), "{err}");
+    // Writes: refused over an existing file without --force, which stays.
+    let plan = dir.path().join("p.toml");
+    std::fs::write(&plan, "keep me").unwrap();
+    let out = onejoc()
+        .args(["plan", "parts/right_triangle.toml", "--out"])
+        .arg(&plan)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--force"));
+    assert_eq!(std::fs::read_to_string(&plan).unwrap(), "keep me");
+    stdout_of(
+        onejoc()
+            .args(["plan", "parts/right_triangle.toml", "--force", "--out"])
+            .arg(&plan)
+            .output()
+            .unwrap(),
+    );
+    assert!(
+        std::fs::read_to_string(&plan)
+            .unwrap()
+            .contains("[[stages]]")
+    );
+    let imp = dir.path().join("i.toml");
+    std::fs::write(&imp, "keep me").unwrap();
+    let out = onejoc()
+        .args(["import", "parts/bracket.svg", "-o"])
+        .arg(&imp)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(std::fs::read_to_string(&imp).unwrap(), "keep me");
+    let pics = dir.path().join("pics");
+    for (force, code) in [(false, 0), (false, 1), (true, 0)] {
+        let mut c = onejoc();
+        c.args(["export", "parts/square.toml", "--out"]).arg(&pics);
+        if force {
+            c.arg("--force");
+        }
+        assert_eq!(
+            c.output().unwrap().status.code(),
+            Some(code),
+            "force {force}"
+        );
+    }
 }

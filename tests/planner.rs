@@ -275,7 +275,7 @@ proptest! {
         let pf = PushFunction::from_part(&part).unwrap();
         prop_assume!(pf.classes() <= 8);
         let opts = PlanOptions { min_range_deg: min, max_states: 200_000, ..PlanOptions::with_preset(Preset::ALL[which]) };
-        let len = |r: BfsResult| match r { BfsResult::Found(p) => Some(Some(p.stages.len())), BfsResult::Exhausted { .. } => Some(None), BfsResult::Limit { .. } => None };
+        let len = |r: BfsResult| match r { BfsResult::Found(p) => Some(Some(p.stages.len())), BfsResult::Exhausted { .. } => Some(None), BfsResult::Limit { .. } | BfsResult::Cancelled => None };
         if let (Some(a), Some(b)) = (len(plan_bfs(&pf, &opts)), len(plan_bfs_plain(&pf, &opts))) {
             prop_assert_eq!(a, b);
         }
@@ -307,7 +307,7 @@ proptest! {
         let bc = bc.unwrap();
         match plan_bfs(&pf, &opts) {
             BfsResult::Found(p) => prop_assert_eq!(p.stages.len(), bc.stages.len()),
-            BfsResult::Limit { .. } => {}
+            BfsResult::Limit { .. } | BfsResult::Cancelled => {}
             other => prop_assert!(false, "bfs: {:?}", other),
         }
         // The backchained plan executes, independently, to one orientation.
@@ -327,7 +327,7 @@ proptest! {
         match plan_bfs(&pf, &opts) {
             BfsResult::Found(p) => prop_assert_eq!(Some(p.stages.len()), bc),
             BfsResult::Exhausted { .. } => prop_assert_eq!(bc, None),
-            BfsResult::Limit { .. } => {}
+            BfsResult::Limit { .. } | BfsResult::Cancelled => {}
         }
     }
 }

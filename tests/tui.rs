@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use onejoc::part::load_part;
 use onejoc::plan::PlanOptions;
 use onejoc::plan::file::load_plan;
-use onejoc::tui::app::{App, Effect, Init, Msg, StepKind};
+use onejoc::tui::app::{App, Effect, Init, Msg, Overlay, StepKind};
 use onejoc::tui::jobs::{Cancel, Job};
 use onejoc::tui::{FrameRequest, open, render_frame, render_text, send};
 use proptest::prelude::*;
@@ -135,10 +135,10 @@ fn play_animates_through_steps_on_ticks() {
 fn help_quit_and_mouse() {
     let mut a = app("right_triangle");
     key(&mut a, KeyCode::Char('?'));
-    assert!(a.help);
-    assert!(render_text(&a, 120, 40).contains("keys (? to close)"));
+    assert_eq!(a.overlay, Overlay::Help(0));
+    assert!(render_text(&a, 120, 40).contains("keys and symbols"));
     key(&mut a, KeyCode::Esc);
-    assert!(!a.help && !a.quit, "Esc closes the help first");
+    assert!(a.overlay == Overlay::None && !a.quit, "Esc closes the help");
     send(&mut a, Msg::Resize(120, 40));
     let t = a.areas().unwrap().timeline_inner;
     send(
@@ -175,9 +175,17 @@ fn help_quit_and_mouse() {
 fn save_asks_the_runner_to_write_a_checkable_plan() {
     let mut a = app("right_triangle");
     let eff = key(&mut a, KeyCode::Char('s'));
-    let [Effect::Save { path, text }] = eff.as_slice() else {
+    let [
+        Effect::Save {
+            path,
+            text,
+            replace: false,
+        },
+    ] = eff.as_slice()
+    else {
         panic!("{eff:?}")
     };
+    // The part's project's plans/ folder (parts/x.toml → plans/x.toml).
     assert_eq!(path, Path::new("plans/right_triangle.toml"));
     let f = onejoc::plan::file::PlanFile::from_toml(text).unwrap();
     assert_eq!(f.part, "../parts/right_triangle.toml");
@@ -201,7 +209,7 @@ fn save_asks_the_runner_to_write_a_checkable_plan() {
             .iter()
             .any(|e| matches!(e, Effect::Save { .. }))
     );
-    assert!(d.status.as_deref().unwrap().contains("bundled"));
+    assert!(d.status.as_ref().unwrap().0.contains("bundled"));
 }
 
 #[test]
@@ -384,7 +392,7 @@ fn snapshots() {
         );
     }
     let mut h = app("rectangle");
-    h.help = true;
+    key(&mut h, KeyCode::Char('?'));
     insta::assert_snapshot!("rectangle_help_100x30", render_text(&h, 100, 30));
 }
 
@@ -599,6 +607,31 @@ fn readme_lists_every_key_binding() {
 #[test]
 fn readme_frames_are_what_render_draws() {
     let readme = std::fs::read_to_string("README.md").unwrap();
+    let moved = Path::new("tests/parts/triangle_moved_vertex.toml");
+    for (file, step, size) in [
+        ("assets/debugger_80x24.txt", 2, (80, 24)),
+        ("assets/debugger_120x40.txt", 4, (120, 40)),
+    ] {
+        let frame = render_frame(
+            saved_init("plans/right_triangle.toml", Some(moved)),
+            FrameRequest {
+                step,
+                phase: 1.0,
+                size,
+                push_view: None,
+            },
+        )
+        .unwrap();
+        assert_eq!(
+            frame,
+            std::fs::read_to_string(file).unwrap(),
+            "{file} is stale"
+        );
+        assert!(
+            readme.contains(frame.trim_end()),
+            "README does not show {file}"
+        );
+    }
     for (file, i, step, view) in [
         (
             "assets/triangle_step4_catch.txt",
@@ -612,15 +645,6 @@ fn readme_frames_are_what_render_draws() {
             init("right_triangle"),
             3,
             Some(2),
-        ),
-        (
-            "assets/debugger_breaking.txt",
-            saved_init(
-                "plans/right_triangle.toml",
-                Some(Path::new("tests/parts/triangle_moved_vertex.toml")),
-            ),
-            2,
-            None,
         ),
     ] {
         let frame = render_frame(

@@ -7,7 +7,8 @@ cargo build --release -q
 ./target/release/onejoc render parts/right_triangle.toml --step 4 --size 100x32 > assets/triangle_step4_catch.txt
 ./target/release/onejoc render parts/octagon.toml --step 1 --size 100x32 > assets/octagon_step1.txt
 ./target/release/onejoc render parts/right_triangle.toml --step 3 --push-view 2 --size 100x32 > assets/triangle_push_view.txt
-./target/release/onejoc render tests/parts/triangle_moved_vertex.toml --plan plans/right_triangle.toml --step 2 --size 100x32 > assets/debugger_breaking.txt
+./target/release/onejoc render tests/parts/triangle_moved_vertex.toml --plan plans/right_triangle.toml --step 2 --size 80x24 > assets/debugger_80x24.txt
+./target/release/onejoc render tests/parts/triangle_moved_vertex.toml --plan plans/right_triangle.toml --step 4 --size 120x40 > assets/debugger_120x40.txt
 python3 - <<'PY'
 import re
 r = open("README.md").read()
@@ -21,4 +22,4 @@ def fill(m):
 r = re.sub(r"<!-- frame: (\S+) -->\n```text\n(.*?)```\n<!-- /frame -->", fill, r, flags=re.S)
 open("README.md", "w").write(r)
 PY
-./target/release/onejoc export parts/right_triangle.toml --out assets/triangle > /dev/null
+./target/release/onejoc export parts/right_triangle.toml --out assets/triangle --force > /dev/null

@@ -27,6 +27,9 @@ pub enum BackchainError {
     /// (a numerical corner case; it should not happen).
     #[error("backchaining could not rebuild the plan forwards")]
     Reconstruction,
+    /// The search was cancelled ([`super::control`]).
+    #[error("cancelled")]
+    Cancelled,
 }
 
 /// Arc geometry on the unwrapped circle of classes.
@@ -126,6 +129,9 @@ fn layers(ar: &Arcs) -> Result<Vec<Vec<usize>>, BackchainError> {
         if prev.contains(&q) {
             return Ok(layers);
         }
+        if super::control::checkpoint(q as u64) {
+            return Err(BackchainError::Cancelled);
+        }
         let mut next = prev.clone();
         if any_shift {
             let w = (0..q)
@@ -171,6 +177,9 @@ pub fn plan_backchain(pf: &PushFunction, opts: &PlanOptions) -> Result<Plan, Bac
     let mut cur: Vec<usize> = (0..q).collect();
     let mut pushes = Vec::with_capacity(n);
     for k in (1..=n).rev() {
+        if super::control::checkpoint(q as u64) {
+            return Err(BackchainError::Cancelled);
+        }
         let target = &layers[k - 1];
         let mut best: Option<(f64, f64)> = None;
         // With every shift available only the widest target and the

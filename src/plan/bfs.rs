@@ -29,6 +29,8 @@ pub enum BfsResult {
         /// States visited.
         states: usize,
     },
+    /// The search was cancelled ([`super::control`]).
+    Cancelled,
 }
 
 struct Node {
@@ -131,6 +133,9 @@ pub fn plan_bfs(pf: &PushFunction, opts: &PlanOptions) -> BfsResult {
     let mut batch: Vec<(f64, f64, f64, ClassSet)> = Vec::new();
     let mut head = 0;
     while head < nodes.len() {
+        if super::control::checkpoint(1) {
+            return BfsResult::Cancelled;
+        }
         state.clear();
         state.extend(nodes[head].set.iter());
         batch.clear();

@@ -157,6 +157,24 @@ pub fn load_plan(path: &Path) -> Result<PlanFile, FileError> {
     parse_plan(&shown, &text)
 }
 
+/// The part a plan file's text names, even when the rest of it does not
+/// parse (a half-written plan): its `part = "..."` line.
+pub fn part_named_in(text: &str) -> Option<String> {
+    if let Ok(t) = text.parse::<toml::Table>() {
+        return t.get("part")?.as_str().map(str::to_string);
+    }
+    text.lines().find_map(|l| {
+        let rest = l
+            .trim()
+            .strip_prefix("part")?
+            .trim_start()
+            .strip_prefix('=')?;
+        let v = rest.trim();
+        let v = v.strip_prefix('"')?;
+        Some(v[..v.find('"')?].to_string())
+    })
+}
+
 /// A part file given where a plan file was expected: it has vertices and
 /// no stages.
 fn looks_like_a_part(text: &str) -> bool {

@@ -8,6 +8,7 @@
 pub mod backchain;
 pub mod bfs;
 pub mod check;
+pub mod control;
 pub mod file;
 pub mod options;
 pub mod program;

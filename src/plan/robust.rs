@@ -216,6 +216,12 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
     let target = match super::bfs::plan_bfs(pf, opts) {
         super::bfs::BfsResult::Found(p) => p.stages.len(),
         super::bfs::BfsResult::Exhausted { .. } => return Err(not()),
+        super::bfs::BfsResult::Cancelled => {
+            return Err(PlanOutcome::SearchLimit {
+                states: 0,
+                reason: super::control::CANCELLED.to_string(),
+            });
+        }
         super::bfs::BfsResult::Limit { states } => {
             return Err(PlanOutcome::SearchLimit {
                 states,
@@ -253,6 +259,12 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
     loop {
         let mut next: Vec<usize> = Vec::new();
         for &i in &layer {
+            if super::control::checkpoint(1) {
+                return Err(PlanOutcome::SearchLimit {
+                    states: nodes.len(),
+                    reason: super::control::CANCELLED.to_string(),
+                });
+            }
             state.clear();
             state.extend(nodes[i].set.iter());
             let all = members(pf, &state);

@@ -13,6 +13,7 @@ pub fn plan(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
         bfs::BfsResult::Exhausted { states: _ } => PlanOutcome::NotOrientable {
             reason: explain_failure(pf, opts),
         },
+        bfs::BfsResult::Cancelled => cancelled(),
         bfs::BfsResult::Limit { states } => PlanOutcome::SearchLimit {
             states,
             reason: format!(
@@ -27,6 +28,22 @@ pub fn plan(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
 /// most robust shortest plan under the rule otherwise (falling back to the
 /// breadth-first search if the robust search hits its state bound).
 pub fn plan_auto(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
+    let out = plan_auto_inner(pf, opts);
+    if super::control::cancelled() {
+        return cancelled();
+    }
+    out
+}
+
+/// What a cancelled planner answers.
+fn cancelled() -> PlanOutcome {
+    PlanOutcome::SearchLimit {
+        states: 0,
+        reason: super::control::CANCELLED.to_string(),
+    }
+}
+
+fn plan_auto_inner(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
     if opts.center_radius > 0.0 {
         return uncertain::plan_for_radius(pf, opts);
     }

@@ -239,6 +239,32 @@ pub fn analyze_on(
     m: &Machine,
     threads: usize,
 ) -> PlanStability {
+    let never = crate::plan::control::Control::default();
+    analyze_with(part, pf, stages, m, threads, &never).unwrap_or_else(|| {
+        // Not cancelled, so never reached; an empty report rather than a panic.
+        PlanStability {
+            belt_speed: m.belt_speed,
+            push_speed_deg: m.push_speed_deg,
+            fence_length: m.fence_len(part),
+            stages: vec![],
+            stable: true,
+            top_belt_speed: None,
+            least_belt_speed: 0.0,
+            shortest_fence: None,
+        }
+    })
+}
+
+/// [`analyze_on`] that stops when `ctl` is cancelled (checked between the
+/// (push, orientation) cases): `None` then.
+pub fn analyze_with(
+    part: &Part,
+    pf: &PushFunction,
+    stages: &[PushStage],
+    m: &Machine,
+    threads: usize,
+    ctl: &crate::plan::control::Control,
+) -> Option<PlanStability> {
     let rig = Rig::of(m, part);
     let omega = rad(m.push_speed_deg);
     let k_machine = m.belt_speed / omega;
@@ -286,6 +312,9 @@ pub fn analyze_on(
                 sc.spawn(|| {
                     let mut mine = Vec::new();
                     loop {
+                        if ctl.is_cancelled() {
+                            break;
+                        }
                         let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                         let Some(job) = jobs.get(i) else { break };
                         mine.push((i, one(job)));
@@ -296,9 +325,12 @@ pub fn analyze_on(
             .collect();
         handles
             .into_iter()
-            .flat_map(|h| h.join().expect("a stable-push worker panicked"))
+            .flat_map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
             .collect()
     });
+    if ctl.is_cancelled() {
+        return None;
+    }
     done.sort_by_key(|d| d.0);
     let results: Vec<CaseResult> = done.into_iter().map(|d| d.1).collect();
     let shortest = results
@@ -345,7 +377,7 @@ pub fn analyze_on(
         omega,
         k_cap,
     );
-    PlanStability {
+    Some(PlanStability {
         belt_speed: m.belt_speed,
         push_speed_deg: m.push_speed_deg,
         fence_length: rig.fence,
@@ -354,5 +386,5 @@ pub fn analyze_on(
         least_belt_speed: least,
         stages: out,
         shortest_fence: shortest,
-    }
+    })
 }

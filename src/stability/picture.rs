@@ -73,6 +73,10 @@ pub fn region_map(
         cells: Vec::with_capacity(nx * ny),
     };
     for j in 0..ny {
+        // A cancelled picture (the dashboard moved on) is left blank.
+        if crate::plan::control::cancelled() {
+            break;
+        }
         for i in 0..nx {
             let q = m.at(i, j);
             let v = if cfg.conservative(q, sigma) {
@@ -85,6 +89,7 @@ pub fn region_map(
             m.cells.push(v);
         }
     }
+    m.cells.resize(nx * ny, 0);
     m
 }
 

@@ -6,8 +6,6 @@
 //! and at most one waiting (a newer request replaces it).
 
 use std::path::PathBuf;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::model::Shown;
 use super::msg::Msg;
@@ -18,22 +16,7 @@ use crate::plan::PlanOptions;
 use crate::plan::file::PlanFile;
 use crate::stability::{PlanStability, PushPicture, PushStage};
 
-/// A flag a job checks to stop early (set when its answer is no longer
-/// wanted).
-#[derive(Debug, Clone, Default)]
-pub struct Cancel(Arc<AtomicBool>);
-
-impl Cancel {
-    /// Ask the job to stop.
-    pub fn cancel(&self) {
-        self.0.store(true, Ordering::Relaxed);
-    }
-
-    /// Whether it was asked to.
-    pub fn is_cancelled(&self) -> bool {
-        self.0.load(Ordering::Relaxed)
-    }
-}
+pub use crate::plan::control::Control as Cancel;
 
 /// What kind of work a job is (one of each runs at a time).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -161,9 +144,19 @@ impl Job {
     }
 
     /// Do it (on the calling thread), as the message that carries the
-    /// answer.
+    /// answer; it stops early, answering [`JobDone::Cancelled`], when
+    /// `cancel` is set.
     pub fn run(self, cancel: &Cancel) -> Msg {
-        let done = match self {
+        let kind = self.kind();
+        let done = crate::plan::control::with(cancel, || self.work(cancel));
+        if cancel.is_cancelled() {
+            return Msg::Job(JobDone::Cancelled(kind));
+        }
+        Msg::Job(done)
+    }
+
+    fn work(self, cancel: &Cancel) -> JobDone {
+        match self {
             Job::Plan(j) => {
                 let shown = Shown::new(
                     &j.part,
@@ -177,12 +170,17 @@ impl Job {
                     shown: Box::new(shown),
                 }
             }
-            Job::Analysis(j) => JobDone::Analysis {
-                generation: j.generation,
-                report: Box::new(crate::stability::analyze_on(
-                    &j.part, &j.pf, &j.stages, &j.machine, 1,
-                )),
-            },
+            Job::Analysis(j) => {
+                match crate::stability::analyze_with(
+                    &j.part, &j.pf, &j.stages, &j.machine, 1, cancel,
+                ) {
+                    Some(report) => JobDone::Analysis {
+                        generation: j.generation,
+                        report: Box::new(report),
+                    },
+                    None => JobDone::Cancelled(JobKind::Analysis),
+                }
+            }
             Job::Picture(j) => JobDone::Picture {
                 generation: j.generation,
                 stage: j.stage,
@@ -192,15 +190,6 @@ impl Job {
                     &j.part, &j.pf, &j.push, j.stable, &j.machine, j.grid, j.aspect,
                 )),
             },
-        };
-        if cancel.is_cancelled() {
-            let kind = match &done {
-                JobDone::Planned { .. } => JobKind::Plan,
-                JobDone::Analysis { .. } => JobKind::Analysis,
-                _ => JobKind::Picture,
-            };
-            return Msg::Job(JobDone::Cancelled(kind));
         }
-        Msg::Job(done)
     }
 }

@@ -12,6 +12,7 @@ pub mod model;
 pub mod msg;
 pub mod run;
 pub mod scene;
+pub mod text;
 pub mod theme;
 pub mod widgets;
 
@@ -28,9 +29,12 @@ use theme::Theme;
 /// Draw the whole dashboard.
 pub fn view(app: &App, f: &mut Frame) {
     let area = f.area();
-    let theme = Theme { color: app.color };
-    let Some(a) = Areas::new(area.width, area.height, app.error.is_some()) else {
-        let msg = format!("terminal too small (need {}x{})", MIN_SIZE.0, MIN_SIZE.1);
+    let theme = Theme::new(app.palette);
+    let Some(a) = Areas::new(area.width, area.height, app) else {
+        let msg = format!(
+            "terminal too small (need {}x{}); q quits",
+            MIN_SIZE.0, MIN_SIZE.1
+        );
         f.render_widget(
             Paragraph::new(Line::from(msg)).wrap(ratatui::widgets::Wrap { trim: true }),
             area,
@@ -44,12 +48,22 @@ pub fn view(app: &App, f: &mut Frame) {
         widgets::functions::draw_radius(f, a.radius, app, theme);
         widgets::functions::draw_push(f, a.push, app, theme);
     }
-    widgets::diagram::draw(f, a.diagram, app, theme);
+    if let Some(d) = a.diagram {
+        widgets::diagram::draw(f, d, app, theme);
+    }
+    if let Some(v) = a.verdict {
+        widgets::verdict::draw(f, v, app, theme);
+    }
     widgets::timeline::draw(f, a.timeline, app, theme);
     widgets::state::draw(f, a.state, app, theme);
-    widgets::status::draw(f, a.status, a.banner, app, theme);
-    if app.help {
-        widgets::help::draw(f, Rect::new(0, 0, area.width, area.height));
+    widgets::status::draw(f, a.status, a.hints, a.banner, app, theme);
+    let full = Rect::new(0, 0, area.width, area.height);
+    match &app.overlay {
+        app::Overlay::None => {}
+        app::Overlay::Help(s) => widgets::help::draw(f, full, *s),
+        app::Overlay::Log(s) => widgets::log::draw(f, full, app, *s, theme),
+        app::Overlay::Breakpoints(c) => widgets::breakpoints::draw(f, full, app, *c, theme),
+        app::Overlay::SaveAsk { path, free, .. } => widgets::prompt::draw(f, full, path, free),
     }
 }
 

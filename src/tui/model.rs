@@ -80,10 +80,16 @@ impl Shown {
                 let plan = trace.plan(&file.options, file.planner);
                 let final_angle = angle::rad(file.fin.orientation_deg);
                 let notes = trace.notes();
+                // The saved plan on the machine asked for (its own, but for
+                // the machine flags given on the command line).
+                let opts = PlanOptions {
+                    machine: opts.machine.clone(),
+                    ..file.options.clone()
+                };
                 Shown::of(
                     part,
                     pf,
-                    file.options.clone(),
+                    opts,
                     file.planner,
                     trace,
                     None,
@@ -145,11 +151,15 @@ impl Shown {
     ) -> Shown {
         let m = &opts.machine;
         let program = Program::of_trace(&trace, final_angle, part, pf, m);
+        // A cancelled job's answer is dropped: stop working on it.
+        let cancelled = crate::plan::control::cancelled;
         let figures = plan
             .as_ref()
+            .filter(|_| !cancelled())
             .map(|p| PlanFigures::of(pf, p, &program.fence, m));
         let runs = starts(part, pf, m, &trace.initial)
             .into_iter()
+            .take_while(|_| !cancelled())
             .map(|(class, start)| ShownRun {
                 class,
                 start,

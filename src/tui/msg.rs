@@ -16,7 +16,8 @@ pub enum Msg {
     Mouse(MouseEvent),
     /// The terminal was resized.
     Resize(u16, u16),
-    /// An animation tick of `dt` seconds.
+    /// `dt` seconds passed (sent while playing, while a message is shown,
+    /// and while planning).
     Tick(f64),
     /// The part file now reads `text` (at wall-clock time `at`, for the status bar).
     PartText {
@@ -44,8 +45,20 @@ pub enum Msg {
     },
     /// A save finished (or failed): the message for the status bar.
     Saved(Result<String, String>),
+    /// A save would replace `path`, which exists: ask; `free` is the first
+    /// free name beside it.
+    SaveExists {
+        /// The file that exists.
+        path: PathBuf,
+        /// A name that does not.
+        free: PathBuf,
+        /// What was to be written.
+        text: String,
+    },
     /// A background job finished.
     Job(JobDone),
+    /// How far the planning job has got (units of work).
+    Progress(u64),
     /// Go to step `step` (0-based) at `phase` of its motion (0: its start,
     /// 1: at rest), as `onejoc render --step --phase` asks.
     Seek {
@@ -76,12 +89,15 @@ impl Msg {
 /// the pure core).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Effect {
-    /// Write `text` to `path`.
+    /// Write `text` to `path` (atomically; an existing file only when
+    /// `replace`, else the runner answers [`Msg::SaveExists`]).
     Save {
         /// Where.
         path: PathBuf,
         /// The plan file's text.
         text: String,
+        /// Replace an existing file.
+        replace: bool,
     },
     /// Start a job (replacing a waiting one of its kind).
     Spawn(Job),

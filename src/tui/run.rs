@@ -20,6 +20,9 @@ use super::view;
 /// Animation frame interval while playing.
 pub const FRAME: Duration = Duration::from_millis(33);
 
+/// How often the planner's progress is shown while it plans.
+pub const PROGRESS: Duration = Duration::from_millis(100);
+
 /// The background jobs: what runs and what waits, by kind.
 #[derive(Debug, Default)]
 pub struct Jobs {
@@ -61,6 +64,11 @@ impl Jobs {
         }
     }
 
+    /// How far the running job of `kind` has got, if one runs.
+    pub fn progress(&self, kind: JobKind) -> Option<u64> {
+        self.running.get(&kind).map(Cancel::work)
+    }
+
     /// A job of `kind` answered: start the waiting one, if any.
     pub fn finished(&mut self, kind: JobKind, tx: &Sender<Msg>) {
         self.running.remove(&kind);
@@ -73,16 +81,19 @@ impl Jobs {
 /// Carry out an effect, reporting back as a message when it is done here.
 pub fn perform(effect: Effect, tx: &Sender<Msg>, jobs: &mut Jobs) -> Option<Msg> {
     match effect {
-        Effect::Save { path, text } => {
-            let r = path
-                .parent()
-                .map_or(Ok(()), std::fs::create_dir_all)
-                .and_then(|_| std::fs::write(&path, text));
-            Some(Msg::Saved(match r {
-                Ok(()) => Ok(format!("saved {}", path.display())),
-                Err(e) => Err(format!("cannot save {}: {e}", path.display())),
-            }))
-        }
+        Effect::Save {
+            path,
+            text,
+            replace,
+        } => Some(match crate::files::write(&path, text.as_bytes(), replace) {
+            Ok(()) => Msg::Saved(Ok(format!("saved {}", path.display()))),
+            Err(crate::files::WriteError::Exists(_)) => Msg::SaveExists {
+                free: crate::files::free_name(&path),
+                path,
+                text,
+            },
+            Err(e) => Msg::Saved(Err(e.to_string())),
+        }),
         Effect::Spawn(job) => {
             jobs.spawn(job, tx);
             None
@@ -147,9 +158,14 @@ pub fn run(mut app: App, first: Vec<Effect>, setup: impl FnOnce(Sender<Msg>)) ->
         let mut last_tick = Instant::now();
         while !app.quit {
             terminal.draw(|f| view(&app, f))?;
-            // Block until something happens; tick only while playing.
-            let wait = if app.playing {
+            // Block until something happens; tick only while playing or
+            // while a message waits to expire; look at the planner's
+            // progress while it plans.
+            let planning = jobs.progress(JobKind::Plan).is_some();
+            let wait = if app.wants_ticks() {
                 FRAME.saturating_sub(last_tick.elapsed())
+            } else if planning {
+                PROGRESS
             } else {
                 Duration::from_secs(3600)
             };
@@ -160,11 +176,14 @@ pub fn run(mut app: App, first: Vec<Effect>, setup: impl FnOnce(Sender<Msg>)) ->
             };
             let mut batch: Vec<Msg> = first.into_iter().collect();
             batch.extend(rx.try_iter());
-            if app.playing && last_tick.elapsed() >= FRAME {
+            if app.wants_ticks() && last_tick.elapsed() >= FRAME {
                 batch.push(Msg::Tick(last_tick.elapsed().as_secs_f64()));
                 last_tick = Instant::now();
-            } else if !app.playing {
+            } else if !app.wants_ticks() {
                 last_tick = Instant::now();
+            }
+            if let Some(w) = jobs.progress(JobKind::Plan) {
+                batch.push(Msg::Progress(w));
             }
             for m in batch {
                 if let Msg::Job(done) = &m {

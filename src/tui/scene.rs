@@ -56,7 +56,11 @@ impl Scene {
     /// The scene at `step` and `phase` (0: start of the motion, 1: at rest).
     pub fn at(app: &App, step: usize, phase: f64) -> Scene {
         let pf = &app.pf;
-        let m = &app.opts.machine;
+        // The machine the runs were simulated on.
+        let m = app
+            .shown
+            .as_ref()
+            .map_or(&app.opts.machine, |s| &s.opts.machine);
         let mut sc = Scene {
             time: 0.0,
             fence_angle: 0.0,
@@ -113,8 +117,11 @@ impl Scene {
                     && (q.center - pose.center).norm() <= 1e-6 * sc.rmax
                     && crate::angle::circ_dist(q.rot, pose.rot) <= 1e-9
             };
-            if !sc.poses.iter().any(same) {
-                sc.poses.push(pose);
+            match sc.poses.iter_mut().find(|q| same(q)) {
+                // The followed run keeps its own pose drawn.
+                Some(q) if app.selected == Some(i) => q.run = i,
+                Some(_) => {}
+                None => sc.poses.push(pose),
             }
         }
         sc

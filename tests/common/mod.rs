@@ -4,6 +4,8 @@
 
 use std::f64::consts::TAU;
 
+pub mod pty;
+
 use proptest::prelude::*;
 
 /// Every part file in `parts/`, sorted.

@@ -1,10 +1,14 @@
-//! One file per panel.
+//! One file per panel and overlay.
 
+pub mod breakpoints;
 pub mod diagram;
 pub mod functions;
 pub mod help;
+pub mod log;
 pub mod part_view;
+pub mod prompt;
 pub mod stable_push;
 pub mod state;
 pub mod status;
 pub mod timeline;
+pub mod verdict;

@@ -43,6 +43,24 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
         x0 = mid - nw / 2.0;
         x1 = mid + nw / 2.0;
     }
+    if !app.part_ok {
+        let msg = app.part_path.as_ref().map_or_else(
+            || "no part".to_string(),
+            |p| {
+                format!(
+                    "waiting for a good part file: {} (it is watched: save it)",
+                    p.display()
+                )
+            },
+        );
+        f.render_widget(
+            ratatui::widgets::Paragraph::new(msg)
+                .wrap(ratatui::widgets::Wrap { trim: true })
+                .block(Block::bordered().title(" part ")),
+            area,
+        );
+        return;
+    }
     let title = format!(
         " part: {} · fence {:+.1}° ",
         app.part.name,
@@ -86,7 +104,11 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
             let outline = &app.part.outline;
             let hull = &app.pf.hull;
             for (k, pose) in scene.poses.iter().enumerate() {
-                let color = theme.class(pose.class);
+                // With a run followed, the others are dimmed.
+                let color = match app.selected {
+                    Some(r) if r != pose.run => theme.dim(),
+                    _ => theme.class(pose.class),
+                };
                 // Poses on top of each other (at a stop): fan the labels out.
                 let twins = scene.poses[..k]
                     .iter()

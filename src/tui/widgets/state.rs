@@ -1,21 +1,35 @@
-//! The state panel: in debugger mode the verdict (`check`'s words), then
-//! the possible orientations at this step and, per orientation, what the
-//! step does to it (the tilt against its edge's limit; `s − α` and where
-//! the catch lands, against what the saved plan expected), the stage's
-//! figures, and the plan's tolerances.
+//! The state panel: the possible orientations at this step and, per
+//! orientation, what the step does to it (the tilt against its edge's
+//! limit; `s − α` and where the catch lands, against what the saved plan
+//! expected), the stage's figures, and the plan's tolerances. It scrolls
+//! (Tab, then PgUp/PgDn); with Tab and ↑/↓ an orientation is followed.
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
-use ratatui::style::Style;
+use ratatui::style::{Modifier, Style};
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Block, Paragraph, Wrap};
+use ratatui::widgets::{Block, Paragraph};
 
 use crate::angle::{deg, deg360};
-use crate::out::check::verdict_line;
-use crate::plan::check::CheckStatus;
 use crate::plan::replay::{Landing, OrientationStep, StageTrace};
-use crate::tui::app::{App, StepKind};
+use crate::tui::app::{App, Focus, StepKind};
+use crate::tui::text::wrap;
 use crate::tui::theme::{Theme, label};
+
+/// The shortest form of [`transition_text`], for narrow panels:
+/// `B 180.0° s−α 109.5° → A` (the row's `✗` says it was not expected).
+pub fn transition_short(app: &App, o: &OrientationStep) -> String {
+    let lands = match o.lands {
+        Landing::Stable(c) => label(c),
+        Landing::OnDivergent([a, b]) => format!("{} or {} (divergent)", label(a), label(b)),
+    };
+    format!(
+        "{} {:.1}° s−α {:.1}° → {lands}",
+        label(o.class),
+        app.stable_deg(o.class),
+        deg360(o.relative)
+    )
+}
 
 /// One orientation through a stage's push and catch:
 /// `B 180.0° → s−α 109.5° → lands 118.8° (expected 63.4°)`.
@@ -46,7 +60,8 @@ pub fn transition_text(app: &App, st: &StageTrace, o: &OrientationStep) -> Strin
     )
 }
 
-/// One orientation against the stage's tilt: `A 63.4° tilt 45.0° ≤ 71.6°`.
+/// One orientation against the stage's tilt: `A 63.4° tilt 45.0° ≤ limit
+/// 71.6°`, and whether it is over.
 pub fn tilt_text(app: &App, st: &StageTrace, o: &OrientationStep) -> (String, bool) {
     let over = st.command.tilt_angle > o.tilt_limit + 1e-6f64.to_radians();
     (
@@ -62,44 +77,83 @@ pub fn tilt_text(app: &App, st: &StageTrace, o: &OrientationStep) -> (String, bo
     )
 }
 
-/// Draw the state panel.
-pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
-    let mut lines: Vec<Line> = Vec::new();
+/// One logical line of the panel: its text, style, and the orientation
+/// (class) it is about, if any.
+struct Row {
+    text: String,
+    style: Style,
+    class: Option<usize>,
+}
+
+fn rows(app: &App, theme: Theme, width: usize) -> Vec<Row> {
+    let narrow = width < 44;
+    let row = |text: String, style: Style, class: Option<usize>| Row { text, style, class };
+    let mut v: Vec<Row> = Vec::new();
     let Some(shown) = &app.shown else {
-        f.render_widget(
-            Paragraph::new("planning…").block(Block::bordered().title(" state ")),
-            area,
-        );
-        return;
-    };
-    if app.saved.is_some() {
-        let status = CheckStatus::of(&shown.trace.verdict);
-        let (text, style) = match &status {
-            CheckStatus::Valid => ("✓ valid".to_string(), Style::default()),
-            s => (format!("✗ {}", verdict_line(s)), theme.error()),
+        let text = if !app.part_ok {
+            "no part yet"
+        } else if app.planning {
+            "planning…"
+        } else {
+            "no plan"
         };
-        lines.push(Line::from(Span::styled(text, style)));
-    }
+        return vec![row(text.into(), Style::default(), None)];
+    };
     let possible = app.possible();
-    lines.push(Line::from(format!(
-        "{} possible (period {:.0}°)",
-        possible.len(),
-        deg(app.pf.period())
-    )));
+    let followed = app
+        .selected
+        .and_then(|r| app.run_class_at(r, app.step, app.phase));
+    if let Some(r) = app.selected
+        && let Some(run) = shown.runs.get(r)
+    {
+        let now = followed.map_or("out (it failed)".to_string(), |c| {
+            format!("now {} {:.1}°", label(c), app.stable_deg(c))
+        });
+        v.push(row(
+            format!(
+                "following the start in {} {:.1}°: {now}",
+                label(run.class),
+                app.stable_deg(run.class)
+            ),
+            theme.focus(),
+            None,
+        ));
+    }
+    v.push(row(
+        format!(
+            "{} possible (period {:.0}°)",
+            possible.len(),
+            deg(app.pf.period())
+        ),
+        Style::default(),
+        None,
+    ));
+    let class_style = |c: usize| {
+        let s = Style::default().fg(theme.class(c));
+        if followed == Some(c) {
+            s.add_modifier(Modifier::REVERSED)
+        } else {
+            s
+        }
+    };
     let step = app.steps().get(app.step).copied();
     let stage = app.current_stage();
-    let class_style = |c: usize| Style::default().fg(theme.class(c));
     match (step.map(|s| s.kind), stage) {
         (Some(StepKind::Tilt), Some(st)) => {
             for o in &st.orientations {
                 let (text, over) = tilt_text(app, st, o);
+                let text = if narrow {
+                    text.replace(" limit ", " ")
+                } else {
+                    text
+                };
                 let mark = if over { "✗ " } else { "  " };
                 let style = if over {
                     theme.error()
                 } else {
                     class_style(o.class)
                 };
-                lines.push(Line::from(Span::styled(format!("{mark}{text}"), style)));
+                v.push(row(format!("{mark}{text}"), style, Some(o.class)));
             }
         }
         (Some(StepKind::Push | StepKind::Catch), Some(st)) => {
@@ -111,66 +165,147 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
                 } else {
                     class_style(o.class)
                 };
-                lines.push(Line::from(Span::styled(
-                    format!("{mark}{}", transition_text(app, st, o)),
-                    style,
-                )));
+                let text = if narrow {
+                    transition_short(app, o)
+                } else {
+                    transition_text(app, st, o)
+                };
+                v.push(row(format!("{mark}{text}"), style, Some(o.class)));
             }
         }
         _ => {
             for &c in &possible {
                 let s = &app.pf.stable[c];
-                lines.push(Line::from(vec![
-                    Span::styled(format!("  {:<3}", label(c)), class_style(c)),
-                    Span::raw(format!(
-                        "{:>8.3}°  edge {:<3} m {:.2}",
+                v.push(row(
+                    format!(
+                        "  {:<3}{:>8.3}°  edge {:<3} m {:.2}",
+                        label(c),
                         app.stable_deg(c),
                         s.edge,
                         s.margin()
-                    )),
-                ]));
+                    ),
+                    class_style(c),
+                    Some(c),
+                ));
             }
         }
     }
     if let Some(st) = stage {
-        lines.push(Line::from(format!(
-            "range {:.2}° · clear {:.2}° · m {:.2} · tilt {:.1}°",
-            deg(st.range.1 - st.range.0),
-            deg(st.clearance),
-            st.margin,
-            deg(st.command.tilt_angle)
-        )));
+        let figures = if narrow {
+            format!(
+                "range {:.1}° clear {:.1}° m {:.2}",
+                deg(st.range.1 - st.range.0),
+                deg(st.clearance),
+                st.margin
+            )
+        } else {
+            format!(
+                "range {:.2}° · clear {:.2}° · m {:.2} · tilt {:.1}°",
+                deg(st.range.1 - st.range.0),
+                deg(st.clearance),
+                st.margin,
+                deg(st.command.tilt_angle)
+            )
+        };
+        v.push(row(figures, Style::default(), None));
         for w in &st.warnings {
-            lines.push(Line::from(Span::styled(format!("! {w}"), theme.warn())));
+            v.push(row(format!("! {w}"), theme.warn(), None));
         }
         if let (Some(r), Some(all)) = (app.stage_pushes(), &app.pushes) {
             let top = crate::out::speed_band(r.least_belt_speed, r.top_belt_speed, &app.part.units);
             let belt = format!("{} {}/s", all.belt_speed, app.part.units);
             if r.stable {
-                lines.push(Line::from(format!("push stable at {belt} · top {top}")));
+                v.push(row(
+                    format!("push stable at {belt} · top {top}"),
+                    Style::default(),
+                    None,
+                ));
             } else {
-                lines.push(Line::from(Span::styled(
+                v.push(row(
                     format!("! unstable push at {belt} · top {top}"),
                     theme.warn(),
-                )));
+                    None,
+                ));
             }
+        } else if app.pushes.is_none() && step.is_some_and(|s| s.kind == StepKind::Push) {
+            v.push(row(
+                "stable pushes: analysing…".into(),
+                Style::default(),
+                None,
+            ));
         }
     }
     if let Some(fig) = &shown.figures
         && !shown.trace.stages.is_empty()
     {
-        lines.push(Line::from(format!(
-            "tolerance: push ±{:.2}° · center {:.2} {}",
-            fig.push_tolerance.map_or(0.0, deg),
-            fig.center_tolerance,
-            app.part.units
-        )));
+        v.push(row(
+            format!(
+                "tolerance: push ±{:.2}° · center {:.2} {}",
+                fig.push_tolerance.map_or(0.0, deg),
+                fig.center_tolerance,
+                app.part.units
+            ),
+            Style::default(),
+            None,
+        ));
     }
     for n in &shown.notes {
-        lines.push(Line::from(format!("note: {n}")));
+        v.push(row(format!("note: {n}"), Style::default(), None));
     }
-    let p = Paragraph::new(lines)
-        .block(Block::bordered().title(" state "))
-        .wrap(Wrap { trim: false });
-    f.render_widget(p, area);
+    v
+}
+
+/// The panel's rows as drawn (wrapped to `width`), with the orientation
+/// each is about.
+fn drawn(app: &App, theme: Theme, width: usize) -> Vec<(String, Style, Option<usize>)> {
+    rows(app, theme, width)
+        .into_iter()
+        .flat_map(|r| {
+            wrap(&r.text, width)
+                .into_iter()
+                .map(move |t| (t, r.style, r.class))
+        })
+        .collect()
+}
+
+/// For each row inside the panel's border (from its top, before the
+/// scroll), the orientation it is about: for mouse clicks.
+pub fn row_classes(app: &App) -> Vec<Option<usize>> {
+    let width = app
+        .areas()
+        .map_or(40, |a| a.state.width.saturating_sub(2) as usize);
+    drawn(app, crate::tui::theme::Theme::new(app.palette), width)
+        .into_iter()
+        .map(|r| r.2)
+        .collect()
+}
+
+/// Draw the state panel.
+pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
+    let width = area.width.saturating_sub(2) as usize;
+    let height = area.height.saturating_sub(2) as usize;
+    let all = drawn(app, theme, width);
+    let max_scroll = all.len().saturating_sub(height);
+    let scroll = (app.state_scroll as usize).min(max_scroll);
+    let lines: Vec<Line> = all
+        .iter()
+        .skip(scroll)
+        .take(height)
+        .map(|(t, s, _)| Line::from(Span::styled(t.clone(), *s)))
+        .collect();
+    let more = match (scroll > 0, scroll < max_scroll) {
+        (true, true) => " ↑↓ more ",
+        (true, false) => " ↑ more ",
+        (false, true) => " ↓ more (Tab, PgDn) ",
+        _ => "",
+    };
+    let title_style = if app.focus == Focus::State {
+        theme.focus()
+    } else {
+        Style::default()
+    };
+    let block = Block::bordered()
+        .title(Span::styled(" state ", title_style))
+        .title_bottom(Line::from(more));
+    f.render_widget(Paragraph::new(lines).block(block), area);
 }

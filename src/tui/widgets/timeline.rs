@@ -1,13 +1,15 @@
 //! The plan timeline: every step, the current one highlighted, warnings
-//! marked `!`, the step where a saved plan breaks marked `✗`.
+//! marked `!`, the step where a saved plan breaks marked `✗`; with an
+//! orientation followed, where that run is after each step.
 
 use ratatui::Frame;
 use ratatui::layout::Rect;
+use ratatui::style::Style;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph};
 
 use crate::angle::deg;
-use crate::tui::app::{App, Step, StepKind};
+use crate::tui::app::{App, Focus, Step, StepKind};
 use crate::tui::theme::{Theme, label};
 
 /// First step shown when `n` steps scroll in `rows` rows around `current`.
@@ -30,13 +32,18 @@ pub enum Mark {
     Break,
 }
 
-/// One step as text, and its mark.
-pub fn step_text(app: &App, i: usize, st: &Step) -> (String, Mark) {
+/// The mark of step `i`.
+pub fn mark_of(app: &App, i: usize) -> Mark {
     let Some(shown) = &app.shown else {
-        return (String::new(), Mark::None);
+        return Mark::None;
     };
+    let Some(st) = shown.steps.get(i) else {
+        return Mark::None;
+    };
+    if shown.break_step() == Some(i) {
+        return Mark::Break;
+    }
     let trace = &shown.trace;
-    let set = |v: &[usize]| v.iter().map(|&c| label(c)).collect::<Vec<_>>().join(" ");
     let stage = st.stage.and_then(|k| trace.stages.get(k));
     // A push the stable-push analysis says the stop cannot hold.
     let unstable = st.kind == StepKind::Push
@@ -47,40 +54,81 @@ pub fn step_text(app: &App, i: usize, st: &Step) -> (String, Mark) {
     let warn = unstable
         || (st.kind != StepKind::Catch && stage.is_some_and(|s| !s.warnings.is_empty()))
         || (st.kind == StepKind::FinalTilt && !trace.final_warnings.is_empty());
-    let mark = if shown.break_step() == Some(i) {
-        Mark::Break
-    } else if warn {
-        Mark::Warn
-    } else {
-        Mark::None
+    if warn { Mark::Warn } else { Mark::None }
+}
+
+/// One step as text, long or short (for narrow panels).
+pub fn step_text(app: &App, i: usize, st: &Step, short: bool) -> String {
+    let Some(shown) = &app.shown else {
+        return String::new();
     };
+    let trace = &shown.trace;
+    let set = |v: &[usize]| v.iter().map(|&c| label(c)).collect::<Vec<_>>().join(" ");
+    let stage = st.stage.and_then(|k| trace.stages.get(k));
     let n = st.stage.unwrap_or(0) + 1;
-    let text = match (st.kind, stage) {
-        (StepKind::InitialCatch, _) => format!("catch at 0° → {{{}}}", set(&trace.initial)),
-        (StepKind::Tilt, Some(s)) => format!(
+    let text = match (st.kind, stage, short) {
+        (StepKind::InitialCatch, _, false) => format!("catch at 0° → {{{}}}", set(&trace.initial)),
+        (StepKind::InitialCatch, _, true) => format!("catch → {{{}}}", set(&trace.initial)),
+        (StepKind::Tilt, Some(s), false) => format!(
             "stage {n}: tilt {} {:.1}° to the {} stop",
             s.command.tilt.as_str(),
             deg(s.command.tilt_angle),
             s.command.tilt.stop().as_str()
         ),
-        (StepKind::Push, Some(s)) => format!(
+        (StepKind::Tilt, Some(s), true) => format!(
+            "s{n} tilt {} {:.1}° → {}",
+            s.command.tilt.as_str(),
+            deg(s.command.tilt_angle),
+            s.command.tilt.stop().as_str()
+        ),
+        (StepKind::Push, Some(s), false) => format!(
             "stage {n}: push {:+.2}° (range {:.1}..{:.1}°)",
             deg(s.command.push),
             deg(s.range.0),
             deg(s.range.1)
         ),
-        (StepKind::Catch, Some(s)) => {
+        (StepKind::Push, Some(s), true) => format!(
+            "s{n} push {:+.2}° [{:.1}, {:.1}]",
+            deg(s.command.push),
+            deg(s.range.0),
+            deg(s.range.1)
+        ),
+        (StepKind::Catch, Some(s), false) => {
             format!("stage {n}: release, catch → {{{}}}", set(&s.after))
         }
-        (StepKind::FinalTilt, _) => format!(
+        (StepKind::Catch, Some(s), true) => format!("s{n} catch → {{{}}}", set(&s.after)),
+        (StepKind::FinalTilt, _, false) => format!(
             "final tilt {} {:.1}° to the {} stop",
+            trace.final_tilt.0.as_str(),
+            deg(trace.final_tilt.1),
+            trace.final_tilt.0.stop().as_str()
+        ),
+        (StepKind::FinalTilt, _, true) => format!(
+            "final tilt {} {:.1}° → {}",
             trace.final_tilt.0.as_str(),
             deg(trace.final_tilt.1),
             trace.final_tilt.0.stop().as_str()
         ),
         _ => String::new(),
     };
-    (format!("{:>2} {}", i + 1, text), mark)
+    format!("{:>2} {}", i + 1, text)
+}
+
+/// Where the followed run is after step `i`: its label, `✗` where it
+/// failed.
+fn followed(app: &App, i: usize) -> Option<String> {
+    let r = app.selected?;
+    let shown = app.shown.as_ref()?;
+    let run = shown.runs.get(r)?;
+    if let Some((s, _, _)) = run.run.track.as_ref()?.failed {
+        if i == s {
+            return Some("✗".into());
+        }
+        if i > s {
+            return Some(" ".into());
+        }
+    }
+    app.run_class_at(r, i, 1.0).map(label)
 }
 
 /// Draw the timeline.
@@ -91,25 +139,40 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
     let mut lines: Vec<Line> = Vec::new();
     let width = area.width.saturating_sub(2) as usize;
     let program = app.shown.as_ref().map(|s| &s.program);
+    let time_of = |i: usize| {
+        program
+            .and_then(|p| p.steps.get(i))
+            .map_or(String::new(), |s| {
+                format!("{}{:.1} s", if s.bound() { "≤" } else { " " }, s.duration())
+            })
+    };
+    // Long labels when every visible one fits, else the short ones.
+    let visible = first..(first + rows).min(steps.len());
+    let fits = |short: bool| {
+        visible.clone().all(|i| {
+            step_text(app, i, &steps[i], short).chars().count() + 3 + time_of(i).chars().count()
+                <= width
+        })
+    };
+    let short = !fits(false);
     for (i, st) in steps.iter().enumerate().skip(first).take(rows) {
-        let (text, mark) = step_text(app, i, st);
+        let text = step_text(app, i, st, short);
+        let mark = mark_of(app, i);
         let cursor = if i == app.step { "▶" } else { " " };
         let m = match mark {
             Mark::Break => "✗",
             Mark::Warn => "!",
             Mark::None => " ",
         };
-        let time = program
-            .and_then(|p| p.steps.get(i))
-            .map_or(String::new(), |s| {
-                format!("{}{:.1} s", if s.bound() { "≤" } else { " " }, s.duration())
-            });
+        let follow = followed(app, i).map_or(String::new(), |l| format!(" {l}"));
+        let time = time_of(i);
         let body = format!("{cursor}{m}{text}");
-        let pad = width.saturating_sub(body.chars().count() + time.chars().count());
+        let tail = format!("{time}{follow}");
+        let pad = width.saturating_sub(body.chars().count() + tail.chars().count());
         let line = if pad >= 1 {
-            format!("{body}{}{time}", " ".repeat(pad))
+            format!("{body}{}{tail}", " ".repeat(pad))
         } else {
-            body
+            body.chars().take(width).collect()
         };
         let span = if i == app.step {
             Span::styled(line, theme.highlight())
@@ -128,23 +191,40 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
             theme.warn(),
         )));
     }
-    if app.shown.is_none() {
-        lines.push(Line::from("planning…"));
+    if !app.part_ok {
+        lines.push(Line::from("no part yet: waiting for a good part file"));
+    } else if app.shown.is_none() {
+        lines.push(Line::from(if app.planning {
+            "planning… (Esc cancels)"
+        } else {
+            "no plan (r plans again)"
+        }));
     }
     let n_stages = app.shown.as_ref().map_or(0, |s| s.trace.stages.len());
     let total = program.map_or(0.0, |p| p.total());
-    let cycle = format!("cycle ≤ {total:.0} s · ");
-    let kind = if app.saved.is_some() {
-        "saved plan"
-    } else {
-        "plan"
+    let kind = match (&app.saved, app.exploring) {
+        (Some(_), false) => "saved plan",
+        (Some(_), true) => "exploration",
+        _ => "plan",
     };
-    let title = format!(
-        " {kind} · {} · {cycle}step {}/{} ",
+    let mut title = format!(
+        " {kind} · {} · cycle ≤ {total:.0} s · step {}/{} ",
         crate::plan::stages_word(n_stages),
         app.step + 1,
         steps.len()
     );
-    let p = Paragraph::new(lines).block(Block::bordered().title(title));
+    if title.chars().count() + 2 > area.width as usize {
+        title = format!(
+            " {kind} · {n_stages} st · ≤{total:.0} s · {}/{} ",
+            app.step + 1,
+            steps.len()
+        );
+    }
+    let title_style = if app.focus == Focus::Timeline {
+        theme.focus()
+    } else {
+        Style::default()
+    };
+    let p = Paragraph::new(lines).block(Block::bordered().title(Span::styled(title, title_style)));
     f.render_widget(p, area);
 }
