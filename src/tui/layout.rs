@@ -70,12 +70,17 @@ impl Areas {
         } else {
             0
         };
+        // A message wraps (up to three rows) where the hints were.
+        let hint_rows = app
+            .status
+            .as_ref()
+            .map_or(1, |(m, _)| rows_for(m.chars().count() + 1, w, 3));
         let [body, verdict, banner, status, hints] = Layout::vertical([
             Constraint::Min(6),
             Constraint::Length(verdict_rows),
             Constraint::Length(banner_rows),
             Constraint::Length(1),
-            Constraint::Length(1),
+            Constraint::Length(hint_rows),
         ])
         .areas(full);
         let small = compact(w, h);

@@ -119,7 +119,7 @@ pub fn draw(
             Line::from(fit(&h, " · ", hint_row.width as usize, Some("? help")))
         }
     };
-    f.render_widget(Paragraph::new(line), hint_row);
+    f.render_widget(Paragraph::new(line).wrap(Wrap { trim: false }), hint_row);
     if let (Some(b), Some(e)) = (banner, &app.error) {
         f.render_widget(
             Paragraph::new(Line::from(Span::styled(e.clone(), theme.error())))
