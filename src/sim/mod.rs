@@ -22,6 +22,7 @@
 //! cannot see when the part is done); a catch that is not done within its
 //! step fails. The dashboard draws the [`track::Track`] a run records.
 
+pub mod physics;
 pub mod program;
 pub mod run;
 pub mod track;
@@ -68,11 +69,28 @@ pub enum Failure {
     /// A push left `V_stable`: the fence and stop cannot hold the part for
     /// every pressure distribution (checked after [`Program::check_pushes`]).
     UnstablePush,
+    /// Physics: during a push the part left the fence or turned against it
+    /// by more than [`physics::SLIP_DEG`].
+    SlippedInPush,
+    /// Physics: during a tilt the part turned off the edge it was sliding
+    /// on.
+    RotatedInTilt,
+    /// Physics: the part reached the stop while the fence was still tilting
+    /// up, and turned there.
+    StopContactInTilt,
+    /// Physics: a tilt ended before the part reached the stop.
+    SlideUnfinished,
+    /// Physics: a catch was not at rest on an edge when the next step
+    /// started.
+    UnsettledCatch,
+    /// Physics: the fence (or a stop), turning back after a push, drove
+    /// into the part it had let go.
+    StruckInRelease,
 }
 
 impl Failure {
     /// Every mode, for reports.
-    pub const ALL: [Failure; 7] = [
+    pub const ALL: [Failure; 13] = [
         Failure::StartOnDivergent,
         Failure::CatchOnDivergent,
         Failure::TiltTooSteep,
@@ -80,6 +98,12 @@ impl Failure {
         Failure::CatchTooLong,
         Failure::WrongOrientation,
         Failure::UnstablePush,
+        Failure::SlippedInPush,
+        Failure::RotatedInTilt,
+        Failure::StopContactInTilt,
+        Failure::SlideUnfinished,
+        Failure::UnsettledCatch,
+        Failure::StruckInRelease,
     ];
 
     /// Its name in reports.
@@ -92,6 +116,12 @@ impl Failure {
             Failure::CatchTooLong => "catch_too_long",
             Failure::WrongOrientation => "wrong_orientation",
             Failure::UnstablePush => "unstable_push",
+            Failure::SlippedInPush => "slipped_in_push",
+            Failure::RotatedInTilt => "rotated_in_tilt",
+            Failure::StopContactInTilt => "stop_contact_in_tilt",
+            Failure::SlideUnfinished => "slide_unfinished",
+            Failure::UnsettledCatch => "unsettled_catch",
+            Failure::StruckInRelease => "struck_in_release",
         }
     }
 }

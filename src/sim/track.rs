@@ -51,7 +51,29 @@ pub enum PartMotion {
         /// A slide: `(tilt angle, belt speed, tilt speed)`.
         slide: Option<(f64, f64, f64)>,
     },
+    /// Physics: the part's pose as the rigid-body simulation found it,
+    /// sampled through the stretch (in time order; interpolated between).
+    Sampled {
+        /// The samples.
+        samples: Vec<Sample>,
+    },
 }
+
+/// One sample of a physics run's motion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time, s.
+    pub t: f64,
+    /// The center of friction in the world.
+    pub center: Point2<f64>,
+    /// The world rotation of the part frame (applied to `p - c`).
+    pub rot: f64,
+}
+
+/// How close (radians) a part's orientation must be to a stable one, and
+/// (as a fraction of its largest radius) its center's height to that
+/// edge's, for it to count as resting on the edge.
+pub const FLUSH_TOL: (f64, f64) = (0.5 * std::f64::consts::PI / 180.0, 0.01);
 
 /// One stretch of a run.
 #[derive(Debug, Clone, PartialEq)]
@@ -166,6 +188,27 @@ impl Track {
                     toward: Some(*stable),
                 }
             }
+            PartMotion::Sampled { samples } => {
+                let i = samples.partition_point(|q| q.t < t);
+                let (center, rot) = match (i.checked_sub(1).map(|k| samples[k]), samples.get(i)) {
+                    (Some(a), Some(b)) if b.t > a.t => {
+                        let f = ((t - a.t) / (b.t - a.t)).clamp(0.0, 1.0);
+                        (a.center + (b.center - a.center) * f, a.rot + (b.rot - a.rot) * f)
+                    }
+                    (Some(a), _) => (a.center, a.rot),
+                    (None, Some(b)) => (b.center, b.rot),
+                    (None, None) => return None,
+                };
+                let theta = crate::angle::wrap_2pi(fence_angle - FRAC_PI_2 - rot);
+                let rest = resting_on(pf, pivot, fence_angle, center, theta);
+                PartPose {
+                    center,
+                    rot,
+                    theta,
+                    resting: rest.map(|j| pf.stable[j].edge),
+                    toward: pf.push_index(theta),
+                }
+            }
         })
     }
 
@@ -173,4 +216,24 @@ impl Track {
     pub fn end(&self) -> f64 {
         self.segments.last().map_or(0.0, |s| s.t1)
     }
+}
+
+/// The stable edge (index into `pf.stable`) a part with its center at
+/// `center` and orientation `theta` relative to the fence rests on, if it
+/// is flush on the fence at `fence_angle` ([`FLUSH_TOL`]).
+pub fn resting_on(
+    pf: &PushFunction,
+    pivot: &Pivot,
+    fence_angle: f64,
+    center: Point2<f64>,
+    theta: f64,
+) -> Option<usize> {
+    let o = pivot.fence_point(fence_angle, 0.0, 0.0);
+    let up = nalgebra::Vector2::new(-fence_angle.sin(), fence_angle.cos());
+    let w = (center - o).dot(&up);
+    let r_max = pf.hull.iter().map(|v| (v - pf.center).norm()).fold(0.0, f64::max);
+    pf.stable.iter().position(|s| {
+        crate::angle::circ_dist(theta, s.angle) <= FLUSH_TOL.0
+            && (w - pf.radius(s.angle)).abs() <= FLUSH_TOL.1 * r_max
+    })
 }
