@@ -72,7 +72,8 @@ pub enum Command {
         #[arg(long)]
         force: bool,
     },
-    /// Run a plan many times from random starts in the kinematic simulator.
+    /// Run a plan many times from random starts: in the planner's own
+    /// (kinematic) model, or with rigid-body physics (--model physics).
     Simulate {
         /// Part file (TOML); optional with --plan.
         part: Option<PathBuf>,
@@ -100,16 +101,49 @@ pub enum Command {
         /// Replay the one trial with this seed (from a report) and print its events.
         #[arg(long, value_name = "SEED")]
         replay: Option<u64>,
-        /// Do not fail pushes that leave V_stable (the stable-push analysis
-        /// guarantees a push for every pressure distribution; real parts
-        /// often hold at higher speeds).
+        /// The model: kinematic (the planner's own, fast) or physics (rigid
+        /// bodies, friction, the fence program driving the fence).
+        #[arg(long, value_enum, default_value_t = ModelArg::Kinematic)]
+        model: ModelArg,
+        /// Kinematic model: fail a push that is not guaranteed stable for
+        /// every pressure distribution (by default it is counted, not
+        /// failed).
         #[arg(long)]
+        strict_push: bool,
+        /// Do not check the pushes at all (faster; nothing is counted).
+        #[arg(long, hide = true)]
         no_push_check: bool,
+        #[command(flatten)]
+        physics: PhysicsArgs,
         /// Print one JSON object.
         #[arg(long)]
         json: bool,
         #[command(flatten)]
         opts: PlanArgs,
+    },
+    /// Reproduce the paper's experiments (Section 5): its two parts, the
+    /// plans the planner finds for them at the paper's settings, trials from
+    /// different starts along the fence in the physics, for fence friction
+    /// 0, 0.1, 0.2 and 0.3, beside the paper's 20/20 and 16/20.
+    Experiment {
+        /// Trials per part and fence friction (the paper ran 20).
+        #[arg(long, default_value_t = 20)]
+        trials: usize,
+        /// Seed (the same seed gives the same trials).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Fence friction coefficients to run, comma-separated.
+        #[arg(long, value_name = "MU,...", value_delimiter = ',', default_values_t = vec![0.0, 0.1, 0.2, 0.3])]
+        fence_friction: Vec<f64>,
+        /// Belt friction coefficient.
+        #[arg(long, value_name = "MU", default_value_t = onejoc::sim::physics::DEFAULT_BELT_FRICTION)]
+        belt_friction: f64,
+        /// How the part presses on the belt.
+        #[arg(long, value_enum, default_value_t = onejoc::sim::physics::Pressure::Uniform)]
+        pressure: onejoc::sim::physics::Pressure,
+        /// Print one JSON object.
+        #[arg(long)]
+        json: bool,
     },
     /// Print the frame the dashboard would show at a step, as plain text.
     Render {
@@ -194,6 +228,62 @@ pub enum Command {
 }
 
 /// Which planner to run.
+/// The simulator's model.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ModelArg {
+    /// The planner's own model: push function, catch dynamics, slides.
+    Kinematic,
+    /// Rigid-body physics with belt and fence friction.
+    Physics,
+}
+
+/// The physics' parameters on the command line.
+#[derive(Debug, Clone, Args)]
+pub struct PhysicsArgs {
+    /// Physics: friction coefficient between the part and the fence and
+    /// its stops [default: 0.2, about delrin on plexiglass, the paper's
+    /// pair].
+    #[arg(long, value_name = "MU")]
+    pub fence_friction: Option<f64>,
+    /// Physics: friction coefficient between the part and the belt
+    /// [default: 0.3].
+    #[arg(long, value_name = "MU")]
+    pub belt_friction: Option<f64>,
+    /// Physics: how the part presses on the belt [default: uniform].
+    #[arg(long, value_enum)]
+    pub pressure: Option<onejoc::sim::physics::Pressure>,
+    /// Physics: scale every time step (0.5 halves them) [default: 1].
+    #[arg(long, value_name = "SCALE")]
+    pub time_step: Option<f64>,
+}
+
+impl PhysicsArgs {
+    /// The physics these flags give, checked; `Err` names the flag.
+    pub fn physics(&self) -> Result<onejoc::sim::physics::Physics, String> {
+        let d = onejoc::sim::physics::Physics::default();
+        let p = onejoc::sim::physics::Physics {
+            fence_friction: self.fence_friction.unwrap_or(d.fence_friction),
+            belt_friction: self.belt_friction.unwrap_or(d.belt_friction),
+            pressure: self.pressure.unwrap_or(d.pressure),
+            step: self.time_step.unwrap_or(d.step),
+        };
+        onejoc::sim::physics::check(&p).map(|()| p)
+    }
+
+    /// The first physics flag given, if any (for "only with --model physics").
+    pub fn given(&self) -> Option<&'static str> {
+        [
+            (self.fence_friction.is_some(), "--fence-friction"),
+            (self.belt_friction.is_some(), "--belt-friction"),
+            (self.pressure.is_some(), "--pressure"),
+            (self.time_step.is_some(), "--time-step"),
+        ]
+        .iter()
+        .find(|(g, _)| *g)
+        .map(|(_, n)| *n)
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum PlannerArg {
     /// Backchaining for minimum range 0 (polynomial, same length), the

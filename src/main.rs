@@ -147,19 +147,40 @@ fn trace_of(pf: &PushFunction, p: &Plan) -> Trace {
     replay(pf, &Commands::of_plan(p), p.options.push_range_deg, None)
 }
 
-#[allow(clippy::too_many_arguments)]
-fn simulate_cmd(
-    part_arg: Option<&Path>,
-    plan_arg: Option<&Path>,
-    args: &PlanArgs,
-    n: usize,
+/// What `onejoc simulate` was asked.
+struct SimRequest<'a> {
+    part: Option<&'a Path>,
+    plan: Option<&'a Path>,
+    opts: &'a PlanArgs,
+    trials: usize,
     seed: u64,
     noise: onejoc::sim::trials::Noise,
-    replay_seed: Option<u64>,
+    replay: Option<u64>,
+    model: cli::ModelArg,
+    strict_push: bool,
     check_pushes: bool,
+    physics: &'a cli::PhysicsArgs,
     json: bool,
-) -> Result<(), Failure> {
-    use onejoc::sim::trials;
+}
+
+/// A progress bar on the terminal for a long batch (none when stdout or
+/// stderr is not a terminal).
+fn progress_bar(n: usize, long: bool) -> Option<indicatif::ProgressBar> {
+    if !long || !std::io::stdout().is_terminal() || !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let pb = indicatif::ProgressBar::new(n as u64);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} trials  {per_sec}  eta {eta}")
+    {
+        pb.set_style(style);
+    }
+    Some(pb)
+}
+
+fn simulate_cmd(req: SimRequest) -> Result<(), Failure> {
+    use onejoc::sim::trials::{self, Bench, Model};
+    let noise = req.noise;
     for (what, x) in [
         ("--push-noise-deg", noise.push_deg),
         ("--tilt-noise-deg", noise.tilt_deg),
@@ -170,7 +191,26 @@ fn simulate_cmd(
             return Err(msg(format!("{what} must be a number >= 0")));
         }
     }
-    let (saved, part, pf, _) = part_and_plan(part_arg, plan_arg, "simulate")?;
+    let model = match req.model {
+        cli::ModelArg::Kinematic => {
+            if let Some(flag) = req.physics.given() {
+                return Err(msg(format!(
+                    "{flag} is a physics setting: add --model physics"
+                )));
+            }
+            Model::Kinematic
+        }
+        cli::ModelArg::Physics => {
+            if req.strict_push {
+                return Err(msg(
+                    "--strict-push is for the kinematic model (the physics finds out whether a push holds)",
+                ));
+            }
+            Model::Physics(req.physics.physics().map_err(msg)?)
+        }
+    };
+    let (saved, part, pf, _) = part_and_plan(req.part, req.plan, "simulate")?;
+    let args = req.opts;
     let (mut prog, machine) = match &saved {
         Some(f) => {
             let opts = args.over_saved(&f.options);
@@ -190,22 +230,78 @@ fn simulate_cmd(
             }
         }
     };
-    if check_pushes {
-        prog.check_pushes(&part, &pf, &machine);
+    let checked = req.check_pushes && model == Model::Kinematic;
+    if checked {
+        prog.check_pushes(&part, &pf, &machine, req.strict_push);
     }
-    if let Some(ts) = replay_seed {
-        let r = trials::one_trial(&part, &pf, &prog, &machine, noise, ts, true);
-        return out(&if json {
+    let bench = Bench::new(&part, &pf, &prog, &machine, model).map_err(msg)?;
+    if let Some(ts) = req.replay {
+        let r = trials::one_trial_on(&part, &pf, &prog, &machine, noise, &bench, ts, true);
+        return out(&if req.json {
             out::json(&r)
         } else {
             out::simulate::replay_text(&r)
         });
     }
-    let rep = trials::trials(&part, &pf, &prog, &machine, noise, n, seed);
-    out(&if json {
+    let n = req.trials;
+    let pb = progress_bar(n, model != Model::Kinematic || n >= 200_000);
+    let done = || {
+        if let Some(p) = &pb {
+            p.inc(1);
+        }
+    };
+    let rep = trials::trials_on(
+        &part, &pf, &prog, &machine, noise, &bench, n, req.seed, &done,
+    );
+    if let Some(p) = &pb {
+        p.finish_and_clear();
+    }
+    let top = (checked && rep.unguaranteed > 0)
+        .then(|| onejoc::stability::top_belt_speed(&part, &pf, &prog.push_stages(), &machine))
+        .flatten();
+    out(&if req.json {
         out::json(&rep)
     } else {
-        out::simulate::trials_text(&part.name, &rep)
+        out::simulate::trials_text(&part.name, &rep, top)
+    })
+}
+
+fn experiment_cmd(
+    trials: usize,
+    seed: u64,
+    frictions: &[f64],
+    belt: f64,
+    pressure: onejoc::sim::physics::Pressure,
+    json: bool,
+) -> Result<(), Failure> {
+    use onejoc::sim::physics::{Physics, check};
+    for &mu in frictions {
+        check(&Physics {
+            fence_friction: mu,
+            belt_friction: belt,
+            ..Physics::default()
+        })
+        .map_err(msg)?;
+    }
+    if frictions.is_empty() {
+        return Err(msg("--fence-friction needs at least one coefficient"));
+    }
+    let total = trials * frictions.len() * onejoc::sim::experiment::PAPER.len();
+    let pb = progress_bar(total, true);
+    let done = || {
+        if let Some(p) = &pb {
+            p.inc(1);
+        }
+    };
+    let e = onejoc::sim::experiment::run(trials, seed, frictions, belt, pressure, &done)
+        .map_err(msg)?;
+    if let Some(p) = &pb {
+        p.finish_and_clear();
+    }
+    out(&if json {
+        out::json(&e)
+    } else {
+        out::simulate::experiment_text(&e)
     })
 }
 
@@ -599,29 +695,41 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
             center_noise,
             center_disk,
             replay,
+            model,
+            strict_push,
             no_push_check,
+            physics,
             json,
             opts,
-        }) => {
-            let noise = onejoc::sim::trials::Noise {
+        }) => simulate_cmd(SimRequest {
+            part: part.as_deref(),
+            plan: plan.as_deref(),
+            opts: &opts,
+            trials,
+            seed,
+            noise: onejoc::sim::trials::Noise {
                 push_deg: push_noise_deg,
                 tilt_deg: tilt_noise_deg,
                 center_mm: center_noise,
                 center_disk_mm: center_disk,
-            };
-            simulate_cmd(
-                part.as_deref(),
-                plan.as_deref(),
-                &opts,
-                trials,
-                seed,
-                noise,
-                replay,
-                !no_push_check,
-                json,
-            )
-            .map(|_| ExitCode::SUCCESS)
-        }
+            },
+            replay,
+            model,
+            strict_push,
+            check_pushes: !no_push_check,
+            physics: &physics,
+            json,
+        })
+        .map(|_| ExitCode::SUCCESS),
+        Some(Command::Experiment {
+            trials,
+            seed,
+            fence_friction,
+            belt_friction,
+            pressure,
+            json,
+        }) => experiment_cmd(trials, seed, &fence_friction, belt_friction, pressure, json)
+            .map(|_| ExitCode::SUCCESS),
         Some(Command::Check { plan, part, json }) => check_cmd(&plan, part.as_deref(), json),
         Some(Command::Import {
             file,

@@ -479,8 +479,9 @@ fn simulate_reports_and_replays() {
     assert_eq!(v["success_rate"], 1.0);
     assert!(v["failures"].as_object().unwrap().is_empty());
     // At the paper's 20 mm/s the triangle's pushes are not stable for every
-    // pressure distribution (top belt speed 4.15 mm/s): every trial fails
-    // there, unless the check is off.
+    // pressure distribution (top belt speed 4.15 mm/s): every trial counts
+    // it; with --strict-push every trial fails there; unchecked, nothing is
+    // counted.
     let fast = |extra: &[&str]| -> Value {
         let mut a = vec![
             "simulate",
@@ -493,9 +494,52 @@ fn simulate_reports_and_replays() {
         serde_json::from_slice(&onejoc().args(&a).output().unwrap().stdout).unwrap()
     };
     let f = fast(&[]);
-    assert_eq!(f["successes"], 0);
-    assert_eq!(f["failures"]["unstable_push"]["count"], 200, "{f}");
-    assert_eq!(fast(&["--no-push-check"])["successes"], 200);
+    assert_eq!(f["successes"], 200);
+    assert_eq!(f["unguaranteed"], 200, "{f}");
+    let strict = fast(&["--strict-push"]);
+    assert_eq!(strict["successes"], 0);
+    assert_eq!(
+        strict["failures"]["unstable_push"]["count"], 200,
+        "{strict}"
+    );
+    assert_eq!(
+        strict["failures"]["unstable_push"]["steps"]["stage 1 push"],
+        200
+    );
+    let unchecked = fast(&["--no-push-check"]);
+    assert_eq!(unchecked["successes"], 200);
+    assert_eq!(unchecked["unguaranteed"], 0);
+    // The text says why, and what to change.
+    let text = String::from_utf8_lossy(&stdout_of(
+        onejoc()
+            .args(["simulate", "parts/right_triangle.toml", "--trials", "50"])
+            .output()
+            .unwrap(),
+    ))
+    .into_owned();
+    assert!(
+        text.contains("not guaranteed for every pressure distribution in 50 of 50 trials (top belt speed 4.15 mm/s); run --model physics, or slow the belt to 4.15 mm/s"),
+        "{text}"
+    );
+    let text = String::from_utf8_lossy(&stdout_of(
+        onejoc()
+            .args([
+                "simulate",
+                "parts/right_triangle.toml",
+                "--trials",
+                "50",
+                "--strict-push",
+            ])
+            .output()
+            .unwrap(),
+    ))
+    .into_owned();
+    assert!(text.contains("0 of 50 trials succeeded"), "{text}");
+    assert!(text.contains("failure unstable_push: 50"), "{text}");
+    assert!(
+        text.contains("slow the belt below the top belt speed"),
+        "{text}"
+    );
     let noisy = onejoc()
         .args([
             "simulate",
@@ -565,10 +609,21 @@ fn a_saved_plan_runs_on_its_machine_but_for_the_machine_flags_given() {
         ];
         serde_json::from_slice(&ok(&a, extra)).unwrap()
     };
-    assert_eq!(sim(&[])["failures"]["unstable_push"]["count"], 100);
-    assert_eq!(sim(&["--belt-speed", "4"])["successes"], 100);
-    // Slower pushes hold the part at 20 mm/s too (k = v / omega).
-    assert_eq!(sim(&["--push-speed", "200"])["successes"], 100);
+    assert_eq!(sim(&[])["unguaranteed"], 100);
+    assert_eq!(
+        sim(&["--strict-push"])["failures"]["unstable_push"]["count"],
+        100
+    );
+    let slow = sim(&["--belt-speed", "4", "--strict-push"]);
+    assert_eq!(
+        (&slow["successes"], &slow["unguaranteed"]),
+        (&100.into(), &0.into())
+    );
+    // Faster pushes hold the part at 20 mm/s too (k = v / omega).
+    assert_eq!(
+        sim(&["--push-speed", "200", "--strict-push"])["successes"],
+        100
+    );
     // A bad value is refused like a bad saved one.
     let out = onejoc()
         .args([
@@ -970,4 +1025,162 @@ fn error_reports_and_writes_behave() {
             "force {force}"
         );
     }
+}
+
+#[test]
+fn simulate_runs_the_physics_and_refuses_what_it_cannot_mean() {
+    let json = |extra: &[&str]| -> Value {
+        let mut a = vec![
+            "simulate",
+            "--plan",
+            "plans/octagon.toml",
+            "--model",
+            "physics",
+            "--trials",
+            "12",
+            "--json",
+        ];
+        a.extend_from_slice(extra);
+        serde_json::from_slice(&stdout_of(onejoc().args(&a).output().unwrap())).unwrap()
+    };
+    let v = json(&["--fence-friction", "0.3"]);
+    assert_eq!(v["model"]["model"], "physics");
+    assert_eq!(v["model"]["fence_friction"], 0.3);
+    assert_eq!(v["model"]["pressure"], "uniform");
+    assert_eq!(v["trials"], 12);
+    // The 8-gon fails some tilts on a fence with this much friction; each
+    // mode has a seed that replays it with its events.
+    let fails = v["failures"].as_object().unwrap();
+    assert!(!fails.is_empty(), "{v}");
+    let (mode, c) = fails.iter().next().unwrap();
+    let seed = c["example_seed"].as_u64().unwrap().to_string();
+    let replay = stdout_of(
+        onejoc()
+            .args([
+                "simulate",
+                "--plan",
+                "plans/octagon.toml",
+                "--model",
+                "physics",
+                "--fence-friction",
+                "0.3",
+                "--replay",
+                &seed,
+            ])
+            .output()
+            .unwrap(),
+    );
+    let text = String::from_utf8_lossy(&replay);
+    assert!(text.contains(&format!("failed: {mode}")), "{text}");
+    assert!(text.contains("edge flush at"), "{text}");
+    // Frictionless, it orients every start.
+    assert_eq!(json(&["--fence-friction", "0"])["successes"], 12);
+    // Settings that mean nothing here are refused, with the flag named.
+    for (args, says) in [
+        (
+            vec![
+                "simulate",
+                "--plan",
+                "plans/octagon.toml",
+                "--fence-friction",
+                "0.2",
+            ],
+            "--fence-friction is a physics setting: add --model physics",
+        ),
+        (
+            vec![
+                "simulate",
+                "--plan",
+                "plans/octagon.toml",
+                "--model",
+                "physics",
+                "--strict-push",
+            ],
+            "--strict-push is for the kinematic model",
+        ),
+        (
+            vec![
+                "simulate",
+                "--plan",
+                "plans/octagon.toml",
+                "--model",
+                "physics",
+                "--fence-friction=-0.1",
+            ],
+            "--fence-friction must be a friction coefficient from 0 to 2",
+        ),
+        (
+            vec![
+                "simulate",
+                "--plan",
+                "plans/octagon.toml",
+                "--model",
+                "physics",
+                "--belt-friction",
+                "0",
+            ],
+            "--belt-friction must be above 0",
+        ),
+        (
+            vec![
+                "simulate",
+                "--plan",
+                "plans/octagon.toml",
+                "--model",
+                "physics",
+                "--time-step",
+                "nan",
+            ],
+            "--time-step must be from 0.01 to 10",
+        ),
+        (
+            vec!["experiment", "--fence-friction", "3"],
+            "--fence-friction must be a friction coefficient from 0 to 2",
+        ),
+    ] {
+        let out = onejoc().args(&args).output().unwrap();
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(says), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn the_experiment_prints_the_papers_table() {
+    let out = stdout_of(
+        onejoc()
+            .args(["experiment", "--trials", "3", "--fence-friction", "0,0.3"])
+            .output()
+            .unwrap(),
+    );
+    let text = String::from_utf8_lossy(&out);
+    // Both parts, both coefficients, beside the paper's numbers.
+    for row in [
+        "right triangle     0.00",
+        "right triangle     0.30",
+        "8-gon              0.00",
+        "8-gon              0.30",
+    ] {
+        assert!(text.contains(row), "{row}:\n{text}");
+    }
+    assert!(text.contains("20/20") && text.contains("16/20"), "{text}");
+    assert!(text.contains("the paper's prototype"), "{text}");
+    let v: Value = serde_json::from_slice(&stdout_of(
+        onejoc()
+            .args([
+                "experiment",
+                "--trials",
+                "2",
+                "--fence-friction",
+                "0.1",
+                "--json",
+            ])
+            .output()
+            .unwrap(),
+    ))
+    .unwrap();
+    let cells = v["cells"].as_array().unwrap();
+    assert_eq!(cells.len(), 2);
+    assert_eq!(cells[0]["report"]["trials"], 2);
+    assert_eq!(v["plans"][0]["paper"], serde_json::json!([20, 20]));
 }

@@ -393,7 +393,7 @@ fn below_the_top_belt_speed_every_saved_plan_survives_the_push_check() {
             // Not stable on this fence at any speed (short stable edges):
             // every start whose orientation meets such a push fails.
             let mut p = prog.clone();
-            p.check_pushes(&part, &pf, m);
+            p.check_pushes(&part, &pf, m, true);
             let rep = trials(&part, &pf, &p, m, Noise::default(), 200, 3);
             assert!(rep.failures.contains_key("unstable_push"), "{name}");
             continue;
@@ -405,7 +405,7 @@ fn below_the_top_belt_speed_every_saved_plan_survives_the_push_check() {
                 ..m.clone()
             };
             let mut p = Program::of_file(&part, &pf, &file, &mv);
-            p.check_pushes(&part, &pf, &mv);
+            p.check_pushes(&part, &pf, &mv, true);
             trials(&part, &pf, &p, &mv, Noise::default(), 300, 5)
         };
         let slow = at(0.99 * top);
@@ -447,7 +447,7 @@ fn a_trial_with_a_moved_center_is_checked_on_its_own_part() {
         ..m0
     };
     let mut prog = Program::of_file(&part, &pf, &file, &m);
-    prog.check_pushes(&part, &pf, &m);
+    prog.check_pushes(&part, &pf, &m, true);
     let mut g = Lcg::new(9);
     let (mut sound, mut caught) = (0, 0);
     for _ in 0..24 {

@@ -1,8 +1,9 @@
-//! `onejoc simulate`: a batch of trials, or one trial replayed with its
-//! events.
+//! `onejoc simulate` and `onejoc experiment`: a batch of trials, one trial
+//! replayed with its events, the paper's experiment table.
 
-use crate::sim::Run;
-use crate::sim::trials::TrialReport;
+use crate::sim::experiment::Experiment;
+use crate::sim::trials::{Model, TrialReport};
+use crate::sim::{Failure, Run};
 
 /// One trial's events and how it ended.
 pub fn replay_text(r: &Run) -> String {
@@ -12,15 +13,36 @@ pub fn replay_text(r: &Run) -> String {
     }
     s.push_str(&match r.failure {
         None => format!("success in {:.2} s\n", r.time),
-        Some(f) => format!("failed: {}\n", f.name()),
+        Some(f) => format!("failed: {} ({})\n", f.name(), f.hint()),
     });
     s
 }
 
-/// The batch's success rate, final orientations and failure modes.
-pub fn trials_text(name: &str, rep: &TrialReport) -> String {
+/// The model in a heading: `kinematic`, or the physics' parameters.
+pub fn model_text(m: &Model) -> String {
+    match m {
+        Model::Kinematic => "kinematic model".into(),
+        Model::Physics(p) => format!(
+            "physics: fence friction {}, belt friction {}, {} pressure{}",
+            p.fence_friction,
+            p.belt_friction,
+            p.pressure.name(),
+            if p.step == 1.0 {
+                String::new()
+            } else {
+                format!(", steps x{}", p.step)
+            }
+        ),
+    }
+}
+
+/// The batch's success rate, final orientations and failure modes, with
+/// where they happened and what to change; `top` is the plan's top belt
+/// speed (mm/s) when its pushes were checked.
+pub fn trials_text(name: &str, rep: &TrialReport, top: Option<f64>) -> String {
     let mut s = format!(
-        "{name}: {} of {} trials succeeded ({:.2}%, 95% CI {:.2}%..{:.2}%), mean cycle {:.2} s\n",
+        "{name} ({}): {} of {} trials succeeded ({:.2}%, 95% CI {:.2}%..{:.2}%), mean cycle {:.2} s\n",
+        model_text(&rep.model),
         rep.successes,
         rep.trials,
         100.0 * rep.success_rate,
@@ -29,15 +51,106 @@ pub fn trials_text(name: &str, rep: &TrialReport) -> String {
         rep.mean_time_s
     );
     s.push_str("final orientations:");
+    if rep.final_deg.is_empty() {
+        s.push_str(" none");
+    }
     for (k, c) in &rep.final_deg {
         s.push_str(&format!(" {k}°×{c}"));
     }
     s.push('\n');
     for (mode, c) in &rep.failures {
+        let at: Vec<String> = c.steps.iter().map(|(k, n)| format!("{k} ×{n}")).collect();
         s.push_str(&format!(
-            "failure {mode}: {} (replay: --replay {})\n",
-            c.count, c.example_seed
+            "failure {mode}: {} (replay: --replay {}){}\n",
+            c.count,
+            c.example_seed,
+            if at.is_empty() {
+                String::new()
+            } else {
+                format!(" at {}", at.join(", "))
+            }
+        ));
+        if let Some(f) = Failure::ALL.iter().find(|f| f.name() == mode) {
+            s.push_str(&format!("  {}\n", f.hint()));
+        }
+    }
+    if rep.recovered > 0 {
+        s.push_str(&format!(
+            "{} of the successes recovered from a slip or turn on the way\n",
+            rep.recovered
         ));
     }
+    if rep.unguaranteed > 0 {
+        let speed = top.map_or("unknown".to_string(), |v| format!("{v:.2} mm/s"));
+        s.push_str(&format!(
+            "pushes not guaranteed for every pressure distribution in {} of {} trials (top belt speed {speed}); run --model physics, or slow the belt to {speed}\n",
+            rep.unguaranteed, rep.trials
+        ));
+    }
+    s
+}
+
+/// The experiment's table: each part and fence friction, the successes
+/// with their 95% interval and the failure modes, beside the paper's.
+pub fn experiment_text(e: &Experiment) -> String {
+    let p = &e.physics;
+    let mut s = format!(
+        "The paper's experiments (Section 5) in the physics: fixed pivot, belt 20 mm/s, pushes 30°/s, tilts 6°/s, \
+tilts up to 45°; belt friction {}, {} pressure; {} trials per row from random starts along the fence (seed {}).\n",
+        p.belt_friction,
+        p.pressure.name(),
+        e.trials,
+        e.seed
+    );
+    for pl in &e.plans {
+        let pushes: Vec<String> = pl.pushes_deg.iter().map(|a| format!("{a:+.1}°")).collect();
+        s.push_str(&format!(
+            "  {}: {} stages, pushes {}; the paper's prototype: {}/{}\n",
+            pl.part,
+            pl.stages,
+            pushes.join(" "),
+            pl.paper[0],
+            pl.paper[1]
+        ));
+    }
+    s.push_str(&format!(
+        "\n{:<15} {:>7}  {:>14}  {:>15}  {:<9}  failures\n",
+        "part", "fence μ", "successes", "95% CI", "paper"
+    ));
+    for c in &e.cells {
+        let r = &c.report;
+        let paper = e
+            .plans
+            .iter()
+            .find(|p| p.part == c.part)
+            .map_or(String::new(), |p| format!("{}/{}", p.paper[0], p.paper[1]));
+        let fails: Vec<String> = r
+            .failures
+            .iter()
+            .map(|(m, k)| format!("{m} {}", k.count))
+            .collect();
+        s.push_str(&format!(
+            "{:<15} {:>7.2}  {:>14}  {:>15}  {:<9}  {}\n",
+            c.part,
+            c.fence_friction,
+            format!(
+                "{}/{} ({:.0}%)",
+                r.successes,
+                r.trials,
+                100.0 * r.success_rate
+            ),
+            format!("{:.0}%..{:.0}%", 100.0 * r.ci95[0], 100.0 * r.ci95[1]),
+            paper,
+            if fails.is_empty() {
+                "none".to_string()
+            } else {
+                fails.join(", ")
+            }
+        ));
+    }
+    s.push_str(&format!(
+        "\nthe paper: {}.\n",
+        crate::sim::experiment::PAPER_FAILURES
+    ));
     s
 }

@@ -62,6 +62,18 @@ pub struct Step {
 }
 
 impl Step {
+    /// Its name in reports: `initial catch`, `stage 2 tilt`, `final tilt`.
+    pub fn name(&self) -> String {
+        let what = match self.kind {
+            StepKind::InitialCatch => return "initial catch".into(),
+            StepKind::FinalTilt => return "final tilt".into(),
+            StepKind::Tilt => "tilt",
+            StepKind::Push => "push",
+            StepKind::Catch => "catch",
+        };
+        format!("stage {} {what}", self.stage.map_or(0, |s| s + 1))
+    }
+
     /// The steps of a plan of `n` stages: the initial catch, per stage
     /// tilt, push and catch, the final tilt.
     pub fn all(n: usize) -> Vec<Step> {

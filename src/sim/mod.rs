@@ -22,6 +22,7 @@
 //! cannot see when the part is done); a catch that is not done within its
 //! step fails. The dashboard draws the [`track::Track`] a run records.
 
+pub mod experiment;
 pub mod physics;
 pub mod program;
 pub mod run;
@@ -106,6 +107,51 @@ impl Failure {
         Failure::StruckInRelease,
     ];
 
+    /// What it means and what to change, for reports.
+    pub fn hint(self) -> &'static str {
+        match self {
+            Failure::StartOnDivergent => {
+                "the start was on an unstable orientation, which no catch time bounds (rare)"
+            }
+            Failure::CatchOnDivergent => {
+                "a push left the part on an unstable orientation: the push is at the end of its range"
+            }
+            Failure::TiltTooSteep => {
+                "the tilt is steeper than the resting edge holds at the stop: lower --tilt-cap and plan again"
+            }
+            Failure::OffTheFence => {
+                "the part left the fence: a longer fence (--fence-length), or smaller pushes"
+            }
+            Failure::CatchTooLong => {
+                "a catch took longer than the program waits: plan again for this part and machine"
+            }
+            Failure::WrongOrientation => {
+                "the plan does not orient this part: plan again for it (onejoc plan)"
+            }
+            Failure::UnstablePush => {
+                "the fence and stop cannot hold the part for every pressure distribution: slow the belt below the top belt speed, or see how often it matters with --model physics"
+            }
+            Failure::SlippedInPush => {
+                "the belt's friction pulled the part off the fence or the stop during the push: slow the belt (towards the top belt speed), or a longer fence"
+            }
+            Failure::RotatedInTilt => {
+                "the fence's friction turned the part off the edge it slid on (nearly unstable edges are prone): a fence with less friction, or smaller tilts (--tilt-cap)"
+            }
+            Failure::StopContactInTilt => {
+                "the part reached the stop while the fence was still tilting and turned there: smaller tilts, or a faster tilt (--tilt-speed)"
+            }
+            Failure::SlideUnfinished => {
+                "fence friction slows the slide to v (sin(tilt) - mu cos(tilt)), and stops it below atan(mu): steeper tilts or a fence with less friction"
+            }
+            Failure::UnsettledCatch => {
+                "the part was still moving when the next step began: a slower belt, or a fence with less friction"
+            }
+            Failure::StruckInRelease => {
+                "turning back, the fence swept into the part it had let go: a rolling pivot (--rolling-pivot), or smaller pushes"
+            }
+        }
+    }
+
     /// Its name in reports.
     pub fn name(self) -> &'static str {
         match self {
@@ -135,6 +181,15 @@ pub struct Run {
     pub final_deg: Option<f64>,
     /// Total time, s.
     pub time: f64,
+    /// The plan step (index into [`crate::plan::program::Step::all`]) where
+    /// it failed, or where the failure began.
+    pub failed_step: Option<usize>,
+    /// Kinematic model, pushes checked but not strictly: some push of this
+    /// run was not guaranteed stable for every pressure distribution.
+    pub unguaranteed: bool,
+    /// Physics: the first thing that went wrong and in which plan step,
+    /// also when the part still ended where the plan says (it recovered).
+    pub anomaly: Option<(usize, Failure)>,
     /// Events, if recorded.
     pub events: Vec<Event>,
     /// The part's motion, if recorded.

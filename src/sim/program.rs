@@ -46,6 +46,9 @@ pub struct PushCheck {
     pub center: nalgebra::Point2<f64>,
     /// How far past each commanded push (radians) the table reaches.
     pub slack: f64,
+    /// A push that leaves `V_stable` fails the run (else the run only
+    /// notes that it was not guaranteed).
+    pub strict: bool,
 }
 
 /// A plan as the machine runs it.
@@ -126,12 +129,15 @@ impl Program {
     }
 
     /// Check every push on machine `m` (the stable-push analysis, at the
-    /// machine's belt and push speeds), so that [`run`] fails a push that
-    /// leaves `V_stable`: fill each stage's [`StageCmd::push_limits`] for
-    /// the nominal part, 10° past the command (for push noise). A trial on
-    /// a moved center of friction, or with a push noisier than that, is
+    /// machine's belt and push speeds), so that [`run`] notes a push that
+    /// leaves `V_stable` (not guaranteed for every pressure distribution),
+    /// or, `strict`, fails it: fill each stage's [`StageCmd::push_limits`]
+    /// for the nominal part, 10° past the command (for push noise). A trial
+    /// on a moved center of friction, or with a push noisier than that, is
     /// checked as it runs ([`PushCheck`]).
-    pub fn check_pushes(&mut self, part: &Part, pf: &PushFunction, m: &Machine) {
+    ///
+    /// [`run`]: crate::sim::run
+    pub fn check_pushes(&mut self, part: &Part, pf: &PushFunction, m: &Machine, strict: bool) {
         use crate::mechanics::stable_push::PushConfig;
         use crate::stability::{Rig, exit_angle};
         let rig = Rig::of(m, part);
@@ -142,6 +148,7 @@ impl Program {
             k,
             center: part.center,
             slack,
+            strict,
         });
         for s in &mut self.stages {
             let reach = s.push.signum() * (s.push.abs() + slack).min(PI);

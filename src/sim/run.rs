@@ -58,6 +58,8 @@ struct Runner<'a> {
     track: Track,
     /// The plan step being run.
     step: usize,
+    /// A push was not guaranteed (not failed: the check is not strict).
+    unguaranteed: bool,
 }
 
 impl Runner<'_> {
@@ -81,6 +83,9 @@ impl Runner<'_> {
             failure,
             final_deg,
             time: at,
+            failed_step: failure.map(|_| self.step),
+            unguaranteed: self.unguaranteed,
+            anomaly: failure.map(|f| (self.step, f)),
             events: self.events,
             track: self.record.then_some(self.track),
         }
@@ -175,6 +180,7 @@ pub fn run(
         events: Vec::new(),
         track: Track::default(),
         step: 0,
+        unguaranteed: false,
     };
     // Drift onto the fence, then the initial catch.
     let touch = m.start_height / v;
@@ -241,10 +247,23 @@ pub fn run(
         let alpha = s.push + draw(noise.push_sd);
         let tp = alpha.abs() / wp;
         let t0 = r.t;
-        if let Some(lim) = prog
+        let leaves = prog
             .push_check
-            .and_then(|c| push_leaves(part, pf, s, &c, j, alpha))
-        {
+            .and_then(|c| push_leaves(part, pf, s, &c, j, alpha).map(|lim| (lim, c.strict)));
+        if let Some((lim, false)) = leaves {
+            if !r.unguaranteed {
+                r.ev(
+                    t0 + lim / wp,
+                    format!(
+                        "stage {}: the push leaves V_stable {:.2}° into it: not guaranteed for every pressure distribution",
+                        k + 1,
+                        deg(lim)
+                    ),
+                );
+            }
+            r.unguaranteed = true;
+        }
+        if let Some((lim, true)) = leaves {
             rest(&mut r, j, x, t0, t0 + lim / wp);
             r.ev(
                 t0 + lim / wp,

@@ -193,7 +193,10 @@ impl Track {
                 let (center, rot) = match (i.checked_sub(1).map(|k| samples[k]), samples.get(i)) {
                     (Some(a), Some(b)) if b.t > a.t => {
                         let f = ((t - a.t) / (b.t - a.t)).clamp(0.0, 1.0);
-                        (a.center + (b.center - a.center) * f, a.rot + (b.rot - a.rot) * f)
+                        (
+                            a.center + (b.center - a.center) * f,
+                            a.rot + (b.rot - a.rot) * f,
+                        )
                     }
                     (Some(a), _) => (a.center, a.rot),
                     (None, Some(b)) => (b.center, b.rot),
@@ -231,7 +234,11 @@ pub fn resting_on(
     let o = pivot.fence_point(fence_angle, 0.0, 0.0);
     let up = nalgebra::Vector2::new(-fence_angle.sin(), fence_angle.cos());
     let w = (center - o).dot(&up);
-    let r_max = pf.hull.iter().map(|v| (v - pf.center).norm()).fold(0.0, f64::max);
+    let r_max = pf
+        .hull
+        .iter()
+        .map(|v| (v - pf.center).norm())
+        .fold(0.0, f64::max);
     pf.stable.iter().position(|s| {
         crate::angle::circ_dist(theta, s.angle) <= FLUSH_TOL.0
             && (w - pf.radius(s.angle)).abs() <= FLUSH_TOL.1 * r_max

@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
+use super::physics::{self, Physics, Prepared};
 use super::{Failure, Machine, Perturbation, Program, Start, gauss, run, start_range};
 use crate::angle::rad;
 use crate::mechanics::PushFunction;
@@ -26,6 +27,56 @@ pub struct Noise {
     pub center_disk_mm: f64,
 }
 
+/// Which model a batch of trials runs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "model", rename_all = "snake_case")]
+pub enum Model {
+    /// The planner's own model, replayed ([`super::run`]).
+    Kinematic,
+    /// The rigid-body simulation ([`super::physics`]).
+    Physics(Physics),
+}
+
+impl Model {
+    /// Its name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Model::Kinematic => "kinematic",
+            Model::Physics(_) => "physics",
+        }
+    }
+}
+
+/// What a batch of trials of one plan shares: the model and, for the
+/// physics, the nominal part's prepared body.
+pub struct Bench {
+    /// The model.
+    pub model: Model,
+    prep: Option<Prepared>,
+}
+
+impl Bench {
+    /// The bench for `model` on `prog`; `Err` when the physics cannot make
+    /// a body of the part.
+    pub fn new(
+        part: &Part,
+        pf: &PushFunction,
+        prog: &Program,
+        m: &Machine,
+        model: Model,
+    ) -> Result<Bench, String> {
+        let prep = match &model {
+            Model::Kinematic => None,
+            Model::Physics(phys) => {
+                Some(Prepared::new(part, pf, prog, m, phys).ok_or_else(|| {
+                    format!("the physics cannot make a rigid body of {}", part.name)
+                })?)
+            }
+        };
+        Ok(Bench { model, prep })
+    }
+}
+
 /// One failure mode in a report.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ModeCount {
@@ -33,11 +84,15 @@ pub struct ModeCount {
     pub count: usize,
     /// The seed of the first one, to replay with `--replay`.
     pub example_seed: u64,
+    /// Where they failed: counts per plan step (`stage 2 tilt`).
+    pub steps: BTreeMap<String, usize>,
 }
 
 /// The result of a batch of trials.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct TrialReport {
+    /// The model and its parameters.
+    pub model: Model,
     /// Trials run.
     pub trials: usize,
     /// Trials that ended in the plan's orientation.
@@ -50,6 +105,13 @@ pub struct TrialReport {
     pub final_deg: BTreeMap<String, usize>,
     /// Failures by mode.
     pub failures: BTreeMap<String, ModeCount>,
+    /// Physics: trials that ended where the plan says although something
+    /// went wrong on the way (a slip, a turn) that they recovered from.
+    pub recovered: usize,
+    /// Kinematic model: trials in which some push was not guaranteed
+    /// stable for every pressure distribution (counted, not failed, unless
+    /// the check is strict).
+    pub unguaranteed: usize,
     /// Mean cycle time of the successful trials, s.
     pub mean_time_s: f64,
     /// The noise used.
@@ -73,13 +135,34 @@ pub fn moved_part(part: &Part, c: [f64; 2]) -> Option<(Part, PushFunction)> {
     Some((true_part, pf))
 }
 
-/// The outcome of one trial from its seed.
+/// The outcome of one trial from its seed, in the kinematic model.
 pub fn one_trial(
     part: &Part,
     nominal: &PushFunction,
     prog: &Program,
     m: &Machine,
     noise: Noise,
+    seed: u64,
+    record: bool,
+) -> super::Run {
+    let bench = Bench {
+        model: Model::Kinematic,
+        prep: None,
+    };
+    one_trial_on(part, nominal, prog, m, noise, &bench, seed, record)
+}
+
+/// The outcome of one trial from its seed on `bench`'s model: the start,
+/// the command noise, the true center and (physics) the pressure all come
+/// from the seed.
+#[allow(clippy::too_many_arguments)]
+pub fn one_trial_on(
+    part: &Part,
+    nominal: &PushFunction,
+    prog: &Program,
+    m: &Machine,
+    noise: Noise,
+    bench: &Bench,
     seed: u64,
     record: bool,
 ) -> super::Run {
@@ -96,38 +179,72 @@ pub fn one_trial(
         x: x0,
         theta: theta0,
     };
-    let moved = |c: [f64; 2]| moved_part(part, c);
     // The machine's fence does not change with the true center (a default
     // length is the nominal part's 8 radii).
     let m_true = Machine {
         fence_length: m.fence_len(part),
         ..m.clone()
     };
+    let mut moved = None;
     if noise.center_disk_mm > 0.0 {
         let rr = noise.center_disk_mm * g.next_f64().sqrt();
         let ph = std::f64::consts::TAU * g.next_f64();
-        if let Some((tp, pf)) =
-            moved([part.center.x + rr * ph.cos(), part.center.y + rr * ph.sin()])
-        {
-            return run(&tp, &pf, prog, &m_true, start, &pert, record);
-        }
+        moved = moved_part(
+            part,
+            [part.center.x + rr * ph.cos(), part.center.y + rr * ph.sin()],
+        );
     }
-    if noise.center_mm > 0.0 {
+    if moved.is_none() && noise.center_mm > 0.0 {
         // Redraw until the true center is strictly inside the hull.
         for _ in 0..100 {
             let c = [
                 part.center.x + noise.center_mm * gauss(&mut g),
                 part.center.y + noise.center_mm * gauss(&mut g),
             ];
-            if let Some((tp, pf)) = moved(c) {
-                return run(&tp, &pf, prog, &m_true, start, &pert, record);
+            if let Some(x) = moved_part(part, c) {
+                moved = Some(x);
+                break;
             }
         }
     }
-    run(part, nominal, prog, m, start, &pert, record)
+    let (tp, tpf, mm) = match &moved {
+        Some((tp, tpf)) => (tp, tpf, &m_true),
+        None => (part, nominal, m),
+    };
+    match (&bench.model, &bench.prep) {
+        (Model::Physics(phys), Some(prep)) => {
+            let pressure_seed = (g.next_f64() * (1u64 << 53) as f64) as u64;
+            let own;
+            let prep = if moved.is_some() {
+                match Prepared::new(tp, tpf, prog, mm, phys) {
+                    Some(p) => {
+                        own = p;
+                        &own
+                    }
+                    None => prep,
+                }
+            } else {
+                prep
+            };
+            physics::run(
+                tp,
+                tpf,
+                prog,
+                mm,
+                prep,
+                phys,
+                start,
+                &pert,
+                pressure_seed,
+                record,
+            )
+            .run
+        }
+        _ => run(tp, tpf, prog, mm, start, &pert, record),
+    }
 }
 
-/// Run `n` trials seeded `seed` on all cores. Memory does not grow with `n`.
+/// Run `n` trials seeded `seed` in the kinematic model on all cores.
 pub fn trials(
     part: &Part,
     pf: &PushFunction,
@@ -137,38 +254,81 @@ pub fn trials(
     n: usize,
     seed: u64,
 ) -> TrialReport {
+    let bench = Bench {
+        model: Model::Kinematic,
+        prep: None,
+    };
+    trials_on(part, pf, prog, m, noise, &bench, n, seed, &|| {})
+}
+
+/// Run `n` trials seeded `seed` on `bench`'s model on all cores, calling
+/// `done` after each. Memory does not grow with `n`; the report does not
+/// depend on the number of threads.
+#[allow(clippy::too_many_arguments)]
+pub fn trials_on(
+    part: &Part,
+    pf: &PushFunction,
+    prog: &Program,
+    m: &Machine,
+    noise: Noise,
+    bench: &Bench,
+    n: usize,
+    seed: u64,
+    done: &(dyn Fn() + Sync),
+) -> TrialReport {
+    /// Per failure mode: count, the earliest trial and its seed, counts per
+    /// plan step.
+    type ModeAcc = (usize, (usize, u64), BTreeMap<usize, usize>);
     #[derive(Default)]
     struct Acc {
         ok: usize,
-        time: f64,
+        /// Cycle times in nanoseconds: an integer sum does not depend on
+        /// which thread ran which trial.
+        time_ns: u128,
+        unguaranteed: usize,
+        recovered: usize,
         finals: BTreeMap<i64, usize>,
-        fails: BTreeMap<Failure, (usize, u64)>,
+        fails: BTreeMap<Failure, ModeAcc>,
     }
     let threads = std::thread::available_parallelism()
         .map_or(1, |n| n.get())
         .min(n.max(1));
-    let chunk = n.div_ceil(threads.max(1));
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let steps = crate::plan::program::Step::all(prog.stages.len());
     let accs: Vec<Acc> = std::thread::scope(|s| {
         let handles: Vec<_> = (0..threads)
-            .map(|k| {
-                s.spawn(move || {
+            .map(|_| {
+                s.spawn(|| {
                     let mut a = Acc::default();
-                    for i in (k * chunk)..((k + 1) * chunk).min(n) {
+                    loop {
+                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        if i >= n {
+                            break;
+                        }
                         let ts = trial_seed(seed, i as u64);
-                        let r = one_trial(part, pf, prog, m, noise, ts, false);
+                        let r = one_trial_on(part, pf, prog, m, noise, bench, ts, false);
                         if let Some(f) = r.final_deg {
                             *a.finals.entry((f * 1000.0).round() as i64).or_default() += 1;
                         }
+                        a.unguaranteed += usize::from(r.unguaranteed);
                         match r.failure {
                             None => {
                                 a.ok += 1;
-                                a.time += r.time;
+                                a.time_ns += (r.time.max(0.0) * 1e9).round() as u128;
+                                a.recovered += usize::from(r.anomaly.is_some());
                             }
                             Some(f) => {
-                                let e = a.fails.entry(f).or_insert((0, ts));
+                                let e = a.fails.entry(f).or_insert((0, (i, ts), BTreeMap::new()));
                                 e.0 += 1;
+                                if i < e.1.0 {
+                                    e.1 = (i, ts);
+                                }
+                                if let Some(k) = r.failed_step {
+                                    *e.2.entry(k).or_default() += 1;
+                                }
                             }
                         }
+                        done();
                     }
                     a
                 })
@@ -177,16 +337,23 @@ pub fn trials(
         handles.into_iter().filter_map(|h| h.join().ok()).collect()
     });
     let mut total = Acc::default();
-    // Merge in thread order, so the example seed is the earliest trial's.
     for a in accs {
         total.ok += a.ok;
-        total.time += a.time;
+        total.time_ns += a.time_ns;
+        total.unguaranteed += a.unguaranteed;
+        total.recovered += a.recovered;
         for (k, c) in a.finals {
             *total.finals.entry(k).or_default() += c;
         }
-        for (f, (c, s)) in a.fails {
-            let e = total.fails.entry(f).or_insert((0, s));
+        for (f, (c, first, at)) in a.fails {
+            let e = total.fails.entry(f).or_insert((0, first, BTreeMap::new()));
             e.0 += c;
+            if first.0 < e.1.0 {
+                e.1 = first;
+            }
+            for (k, c) in at {
+                *e.2.entry(k).or_default() += c;
+            }
         }
     }
     let p = if n == 0 {
@@ -194,7 +361,13 @@ pub fn trials(
     } else {
         total.ok as f64 / n as f64
     };
+    let step_name = |k: usize| {
+        steps
+            .get(k)
+            .map_or_else(|| format!("step {}", k + 1), |s| s.name())
+    };
     TrialReport {
+        model: bench.model,
         trials: n,
         successes: total.ok,
         success_rate: p,
@@ -207,25 +380,27 @@ pub fn trials(
         failures: total
             .fails
             .into_iter()
-            .map(|(f, (count, example_seed))| {
+            .map(|(f, (count, (_, example_seed), at))| {
                 (
                     f.name().to_string(),
                     ModeCount {
                         count,
                         example_seed,
+                        steps: at.into_iter().map(|(k, c)| (step_name(k), c)).collect(),
                     },
                 )
             })
             .collect(),
+        unguaranteed: total.unguaranteed,
+        recovered: total.recovered,
         mean_time_s: if total.ok > 0 {
-            total.time / total.ok as f64
+            total.time_ns as f64 / 1e9 / total.ok as f64
         } else {
             0.0
         },
         noise,
     }
 }
-
 /// 95% Wilson score interval for `k` successes in `n` trials.
 pub fn wilson(k: usize, n: usize) -> [f64; 2] {
     if n == 0 {

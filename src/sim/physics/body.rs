@@ -74,9 +74,11 @@ impl Body {
         let rel = |p: &Point2<f64>| Vector::new(p.x - c.x, p.y - c.y);
         let convex = part.holes.is_empty() && part.outline.len() == pf.hull.len() && {
             // Every outline vertex is a hull vertex.
-            part.outline
-                .iter()
-                .all(|p| pf.hull.iter().any(|h| (h - p).norm() <= 1e-9 * part.max_radius()))
+            part.outline.iter().all(|p| {
+                pf.hull
+                    .iter()
+                    .any(|h| (h - p).norm() <= 1e-9 * part.max_radius())
+            })
         };
         let shape = if convex {
             SharedShape::convex_polyline(pf.hull.iter().map(rel).collect())?
@@ -107,10 +109,14 @@ impl Body {
             .sum::<f64>()
             / n;
         let uniform = centred(&offsets, &vec![1.0; offsets.len()])?;
-        let lp_points = sample_area(&part.outline, &part.holes, crate::mechanics::stable_push::SUPPORT_GRID)
-            .iter()
-            .map(|p| [p.x - c.x, p.y - c.y])
-            .collect();
+        let lp_points = sample_area(
+            &part.outline,
+            &part.holes,
+            crate::mechanics::stable_push::SUPPORT_GRID,
+        )
+        .iter()
+        .map(|p| [p.x - c.x, p.y - c.y])
+        .collect();
         Some(Body {
             shape,
             inv_mass: 1.0,
@@ -153,7 +159,12 @@ impl Body {
 /// maximiser), as a [`Support`] in the part frame: `cfg` is the part on
 /// its resting edge against the stop, `(value, distribution)` from
 /// [`PushConfig::exact_worst`] over the push.
-pub fn worst_support(part: &Part, pf: &PushFunction, cfg: &PushConfig, lp: &[(usize, f64)]) -> Support {
+pub fn worst_support(
+    part: &Part,
+    pf: &PushFunction,
+    cfg: &PushConfig,
+    lp: &[(usize, f64)],
+) -> Support {
     // Invert the fence map (crate::mechanics::tilt::fence_map).
     let n = pf.normals[cfg.edge];
     let h = pf.radius(n);
@@ -224,7 +235,10 @@ pub fn centred(points: &[[f64; 2]], w: &[f64]) -> Option<Support> {
         .map(|p| p[0].abs().max(p[1].abs()))
         .fold(0.0, f64::max)
         .max(1e-300);
-    let d: Vec<[f64; 2]> = points.iter().map(|p| [p[0] / scale, p[1] / scale]).collect();
+    let d: Vec<[f64; 2]> = points
+        .iter()
+        .map(|p| [p[0] / scale, p[1] / scale])
+        .collect();
     let total: f64 = w.iter().sum();
     if !(total > 0.0 && total.is_finite()) {
         return None;
@@ -232,7 +246,11 @@ pub fn centred(points: &[[f64; 2]], w: &[f64]) -> Option<Support> {
     let weights_at = |a: [f64; 2]| -> Vec<f64> {
         let e: Vec<f64> = d.iter().map(|p| a[0] * p[0] + a[1] * p[1]).collect();
         let top = e.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-        let v: Vec<f64> = e.iter().zip(w).map(|(x, wi)| wi * (x - top).exp()).collect();
+        let v: Vec<f64> = e
+            .iter()
+            .zip(w)
+            .map(|(x, wi)| wi * (x - top).exp())
+            .collect();
         let s: f64 = v.iter().sum();
         v.into_iter().map(|x| x / s).collect()
     };
@@ -259,7 +277,7 @@ pub fn centred(points: &[[f64; 2]], w: &[f64]) -> Option<Support> {
             });
         }
         let det = c[0] * c[2] - c[1] * c[1];
-        if !(det > 1e-300) {
+        if det.is_nan() || det <= 1e-300 {
             return None;
         }
         let step = [
@@ -340,7 +358,14 @@ mod tests {
     #[test]
     fn a_non_convex_part_is_decomposed_within_its_outline() {
         let (p, pf) = part(
-            &[[0.0, 0.0], [50.0, 0.0], [50.0, 12.0], [12.0, 12.0], [12.0, 40.0], [0.0, 40.0]],
+            &[
+                [0.0, 0.0],
+                [50.0, 0.0],
+                [50.0, 12.0],
+                [12.0, 12.0],
+                [12.0, 40.0],
+                [0.0, 40.0],
+            ],
             None,
         );
         let b = Body::of(&p, &pf).unwrap();
@@ -369,6 +394,9 @@ mod tests {
                 assert!(near, "{q:?}");
             }
         }
-        assert!((area - p.area().abs()).abs() < 0.01 * p.area().abs(), "{area}");
+        assert!(
+            (area - p.area().abs()).abs() < 0.01 * p.area().abs(),
+            "{area}"
+        );
     }
 }

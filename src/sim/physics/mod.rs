@@ -98,3 +98,27 @@ impl Default for Physics {
         }
     }
 }
+
+/// Check the parameters: `Err` names the flag and the range.
+pub fn check(p: &Physics) -> Result<(), String> {
+    for (name, x, hi) in [
+        ("--fence-friction", p.fence_friction, 2.0),
+        ("--belt-friction", p.belt_friction, 2.0),
+    ] {
+        if !(x.is_finite() && (0.0..=hi).contains(&x)) {
+            return Err(format!(
+                "{name} must be a friction coefficient from 0 to {hi}, not {x}"
+            ));
+        }
+    }
+    if p.belt_friction == 0.0 {
+        return Err("--belt-friction must be above 0: the belt drives the part by friction".into());
+    }
+    if !(p.step.is_finite() && p.step >= 0.01 && p.step <= 10.0) {
+        return Err(format!(
+            "--time-step must be from 0.01 to 10, not {}",
+            p.step
+        ));
+    }
+    Ok(())
+}

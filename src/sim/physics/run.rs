@@ -23,8 +23,9 @@ use crate::sim::track::{FLUSH_TOL, PartMotion, Sample, Track, resting_on};
 use crate::sim::{Event, Failure, Perturbation, Run, Start, gauss};
 use crate::stability::{Rig, rig::push_angles};
 
-/// Largest step, s, whatever the motion.
-const MAX_DT: f64 = 0.25;
+/// Largest step: the time the belt takes to carry the part this fraction of
+/// its largest radius, whatever the motion.
+const MAX_DT_REACH: f64 = 0.12;
 /// The part moves at most this fraction of its largest radius per step
 /// (times [`Physics::step`]), and turns at most [`TURN_STEP_DEG`].
 const STEP_REACH: f64 = 0.005;
@@ -68,8 +69,7 @@ impl Prepared {
                 .map(|s| {
                     (0..pf.stable.len())
                         .map(|j| {
-                            let cfg =
-                                PushConfig::new(part, pf, pf.stable[j].edge, s.tilt.0.stop());
+                            let cfg = PushConfig::new(part, pf, pf.stable[j].edge, s.tilt.0.stop());
                             worst_of_push(part, pf, &cfg, &rig, s.push, k)
                         })
                         .collect()
@@ -116,6 +116,50 @@ pub struct Outcome {
     pub sweeps: usize,
     /// The deepest penetration of the part into the fence seen, mm.
     pub depth: f64,
+}
+
+/// How long the next step may be: as long as the part's motion against
+/// the fence and its turning allow, and longer while the motion is steady.
+struct Stepper {
+    /// Most a step may move the part against the fence.
+    reach: f64,
+    /// Most a step may turn it, radians.
+    turn: f64,
+    r_max: f64,
+    v: f64,
+    max_dt: f64,
+    boost: f64,
+    prev: (Vector, f64),
+}
+
+impl Stepper {
+    fn new(body: &Body, phys: &Physics, belt_speed: f64) -> Stepper {
+        Stepper {
+            reach: STEP_REACH * phys.step * body.r_max,
+            turn: rad(TURN_STEP_DEG) * phys.step,
+            r_max: body.r_max,
+            v: belt_speed,
+            max_dt: MAX_DT_REACH * phys.step * body.r_max / belt_speed,
+            boost: 1.0,
+            prev: (Vector::ZERO, 0.0),
+        }
+    }
+
+    /// The next step for the part at `s` on a fence whose velocity at the
+    /// part's center is `vf`, turning at `omega`.
+    fn next(&mut self, s: &State, vf: Vector, omega: f64) -> f64 {
+        let rel_speed = (s.v - vf).length() + (s.w - omega).abs() * self.r_max;
+        let change = (s.v - self.prev.0).length() + (s.w - self.prev.1).abs() * self.r_max;
+        self.boost = if change <= 1e-3 * rel_speed.max(self.v) {
+            (self.boost * 2.0).min(MAX_BOOST)
+        } else {
+            1.0
+        };
+        self.prev = (s.v, s.w);
+        (self.reach * self.boost / rel_speed.max(0.05 * self.v))
+            .min(self.turn / s.w.abs().max(1e-300))
+            .min(self.max_dt)
+    }
 }
 
 /// The fence's pose at `angle` on `pivot`.
@@ -236,7 +280,6 @@ pub fn run(
     let v = m.belt_speed;
     let pivot = m.pivot;
     let l = m.fence_len(part);
-    let reach = STEP_REACH * phys.step * body.r_max;
     let mut g = Lcg::new(noise.seed);
     let mut draw = |sd: f64| if sd > 0.0 { sd * gauss(&mut g) } else { 0.0 };
     let base = match phys.pressure {
@@ -285,8 +328,7 @@ pub fn run(
         .collect();
     tilts.push(prog.final_tilt.1 + draw(noise.tilt_sd));
     let mut t = 0.0;
-    let turn = rad(TURN_STEP_DEG) * phys.step;
-    let (mut boost, mut prev): (f64, (Vector, f64)) = (1.0, (Vector::ZERO, 0.0));
+    let mut stepper = Stepper::new(body, phys, v);
     let mut contact = false;
     let mut gone = false;
     'steps: for (k, ps) in prog.fence.steps.iter().enumerate() {
@@ -310,10 +352,13 @@ pub fn run(
             turned_at: None,
             struck_at: None,
         };
-        if kind == StepKind::Push && phys.pressure == Pressure::Worst {
-            if let Some(s) = edge0.zip(stage).and_then(|(j, s)| prep.worst[s][j].as_ref()) {
-                world.set_support(s);
-            }
+        if kind == StepKind::Push
+            && phys.pressure == Pressure::Worst
+            && let Some(s) = edge0
+                .zip(stage)
+                .and_then(|(j, s)| prep.worst[s][j].as_ref())
+        {
+            world.set_support(s);
         }
         let label = |kk: Option<usize>| kk.map_or(String::new(), |s| format!("stage {}: ", s + 1));
         for (pi, phase) in ps.phases.iter().enumerate() {
@@ -335,21 +380,9 @@ pub fn run(
             while t < t1 - 1e-12 {
                 let s = world.state;
                 let a = angle_at(t);
-                // As long a step as the part's motion against the fence
-                // and its turning allow; longer while the motion is steady.
                 let vf = (s.c - icr(&pivot, a)).perp() * omega;
-                let rel_speed = (s.v - vf).length() + (s.w - omega).abs() * body.r_max;
-                let change = (s.v - prev.0).length() + (s.w - prev.1).abs() * body.r_max;
-                boost = if change <= 1e-3 * rel_speed.max(v) {
-                    (boost * 2.0).min(MAX_BOOST)
-                } else {
-                    1.0
-                };
-                prev = (s.v, s.w);
                 let fence_speed = vf.length() + omega.abs() * body.r_max;
-                let mut dt = (reach * boost / rel_speed.max(0.05 * v))
-                    .min(turn / s.w.abs().max(1e-300))
-                    .min(MAX_DT);
+                let mut dt = stepper.next(&s, vf, omega);
                 let left = t1 - t;
                 if left < 1.5 * dt {
                     dt = if left > dt { left / 2.0 } else { left };
@@ -360,7 +393,7 @@ pub fn run(
                     let f = fence_pose(&pivot, a);
                     let gap = world.gap(&f);
                     let closing = v + fence_speed;
-                    let jump = ((gap - 2.0 * reach) / closing).min(left);
+                    let jump = ((gap - 2.0 * stepper.reach) / closing).min(left);
                     if jump > 2.0 * dt {
                         world.state.c += Vector::new(0.0, -v) * jump;
                         t += jump;
@@ -373,7 +406,21 @@ pub fn run(
                 let rep: StepReport = world.step(dt, &f0, &f1);
                 if std::env::var_os("ONEJOC_PHYS_TRACE").is_some() {
                     let q = rel(&pivot, angle_at(t + dt), &world.state);
-                    eprintln!("t {t:.4} dt {dt:.5} boost {boost} a {:.4} u {:.3} w {:.3} th {:.3} v {:?} w {:.5} depth {:.4} touch {} stop {:?} sweeps {} n {}", angle_at(t+dt), q.u, q.w, deg(q.theta), world.state.v, world.state.w, rep.depth, rep.touching, rep.stop, rep.sweeps, rep.contacts);
+                    eprintln!(
+                        "t {t:.4} dt {dt:.5} boost {} a {:.4} u {:.3} w {:.3} th {:.3} v {:?} w {:.5} depth {:.4} touch {} stop {:?} sweeps {} n {}",
+                        stepper.boost,
+                        angle_at(t + dt),
+                        q.u,
+                        q.w,
+                        deg(q.theta),
+                        world.state.v,
+                        world.state.w,
+                        rep.depth,
+                        rep.touching,
+                        rep.stop,
+                        rep.sweeps,
+                        rep.contacts
+                    );
                 }
                 t += dt;
                 r.steps += 1;
@@ -389,7 +436,12 @@ pub fn run(
                 let now = rel(&pivot, angle_at(t), &s);
                 // Carried past the fence, or off its end.
                 if now.w < 0.0 || (now.u.abs() > l / 2.0 + body.r_max && !contact) {
-                    r.wrong(k, t, Failure::OffTheFence, format!("{}left the fence", label(stage)));
+                    r.wrong(
+                        k,
+                        t,
+                        Failure::OffTheFence,
+                        format!("{}left the fence", label(stage)),
+                    );
                     gone = true;
                     break 'steps;
                 }
@@ -419,7 +471,10 @@ pub fn run(
             t = t1;
         }
         if std::env::var_os("ONEJOC_PHYS_DEBUG").is_some() {
-            eprintln!("step {k} {kind:?}: steps so far {} sweeps {} depth {:.4} t {t:.2}", r.steps, r.sweeps, r.depth);
+            eprintln!(
+                "step {k} {kind:?}: steps so far {} sweeps {} depth {:.4} t {t:.2}",
+                r.steps, r.sweeps, r.depth
+            );
         }
         if r.record && !r.samples.is_empty() {
             let samples = std::mem::take(&mut r.samples);
@@ -457,7 +512,11 @@ pub fn run(
                 match edge {
                     Some(j) if moving <= 0.01 * v => r.ev(
                         t,
-                        format!("{}edge flush at {:.3}°", label(stage), deg(pf.stable[j].angle)),
+                        format!(
+                            "{}edge flush at {:.3}°",
+                            label(stage),
+                            deg(pf.stable[j].angle)
+                        ),
                     ),
                     _ => {
                         let what = if moving > 0.01 * v {
@@ -525,8 +584,8 @@ pub fn run(
             }
             StepKind::Push => {
                 if let Some(s) = stage {
-                    let slipped =
-                        watch.turned > rad(SLIP_DEG) || watch.moved > FLUSH_TOL.1 * 2.0 * body.r_max;
+                    let slipped = watch.turned > rad(SLIP_DEG)
+                        || watch.moved > FLUSH_TOL.1 * 2.0 * body.r_max;
                     if slipped {
                         r.wrong(
                             k,
@@ -540,7 +599,10 @@ pub fn run(
                             ),
                         );
                     } else {
-                        r.ev(t, format!("stage {}: pushed {:+.3}°", s + 1, deg(pushes[s])));
+                        r.ev(
+                            t,
+                            format!("stage {}: pushed {:+.3}°", s + 1, deg(pushes[s])),
+                        );
                     }
                 }
             }
@@ -572,15 +634,25 @@ pub fn run(
     } else {
         Some(r.first.map_or(Failure::WrongOrientation, |f| f.2))
     };
-    if let Some(f) = failure {
-        let (step, at) = r.first.map_or((prog.fence.steps.len().saturating_sub(1), t), |x| (x.0, x.1));
+    let failed_step = failure.map(|f| {
+        let (step, at) = r
+            .first
+            .map_or((prog.fence.steps.len().saturating_sub(1), t), |x| {
+                (x.0, x.1)
+            });
         r.track.failed = Some((step, at, f));
-    }
+        step
+    });
+    // Checks made at a step's end may report something that began earlier.
+    r.events.sort_by(|a, b| a.t.total_cmp(&b.t));
     Outcome {
         run: Run {
             failure,
             final_deg,
             time: t,
+            failed_step,
+            unguaranteed: false,
+            anomaly: r.first.map(|(k, _, f)| (k, f)),
             events: r.events,
             track: record.then_some(r.track),
         },
@@ -590,3 +662,192 @@ pub fn run(
     }
 }
 
+/// One catch, alone: the part dropped from just above a still fence at 0°
+/// in orientation `theta0`, with the belt at `v`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CatchOutcome {
+    /// The stable edge (index into the push function's) it came to rest
+    /// flush on, if it did within the time limit.
+    pub stable: Option<usize>,
+    /// From its first contact to flush, s.
+    pub time: f64,
+    /// Time steps.
+    pub steps: usize,
+}
+
+/// Run one catch of `part` from `theta0` on a long still fence with the
+/// belt at `v`, for at most `limit` seconds of contact.
+pub fn catch_once(
+    part: &Part,
+    pf: &PushFunction,
+    body: &Body,
+    phys: &Physics,
+    v: f64,
+    theta0: f64,
+    limit: f64,
+) -> CatchOutcome {
+    let fence = FenceShape::new(
+        8.0 * body.r_max,
+        body.r_max,
+        super::world::stop_height(pf, body.r_max),
+    );
+    let _ = part;
+    let state = State {
+        c: Vector::new(0.0, pf.radius(theta0) + 0.01 * body.r_max),
+        rot: -FRAC_PI_2 - theta0,
+        v: Vector::new(0.0, -v),
+        w: 0.0,
+    };
+    let mut world = World::new(
+        body,
+        fence,
+        state,
+        v,
+        phys.belt_friction,
+        phys.fence_friction,
+    );
+    let mut stepper = Stepper::new(body, phys, v);
+    let f = Pose::IDENTITY;
+    let (mut t, mut first, mut steps) = (0.0, None, 0);
+    while t < limit + first.unwrap_or(0.0) {
+        let dt = stepper.next(&world.state, Vector::ZERO, 0.0);
+        let rep = world.step(dt, &f, &f);
+        t += dt;
+        steps += 1;
+        if rep.touching && first.is_none() {
+            first = Some(t);
+        }
+        let s = world.state;
+        let theta = angle::wrap_2pi(-FRAC_PI_2 - s.rot);
+        if let Some(j) = resting_on(pf, &Pivot::Fixed, 0.0, Point2::new(s.c.x, s.c.y), theta) {
+            return CatchOutcome {
+                stable: Some(j),
+                time: t - first.unwrap_or(t),
+                steps,
+            };
+        }
+    }
+    CatchOutcome {
+        stable: None,
+        time: t - first.unwrap_or(t),
+        steps,
+    }
+}
+
+/// One push, alone: how far the part slipped on the fence.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PushOutcome {
+    /// The most it turned against the fence, radians.
+    pub turned: f64,
+    /// The most its center moved against the fence, mm.
+    pub moved: f64,
+    /// Time steps.
+    pub steps: usize,
+}
+
+/// Run one push of `alpha` (radians) on machine `m`: the part resting on
+/// stable edge `j` against `stop` (settled there for half a second on the
+/// still fence), its weight spread by `support`, the fence turning at the
+/// machine's push speed.
+#[allow(clippy::too_many_arguments)]
+pub fn push_once(
+    part: &Part,
+    pf: &PushFunction,
+    body: &Body,
+    phys: &Physics,
+    m: &Machine,
+    j: usize,
+    stop: Stop,
+    alpha: f64,
+    support: &Support,
+) -> PushOutcome {
+    let l = m.fence_len(part);
+    let fence = FenceShape::new(l, body.r_max, super::world::stop_height(pf, body.r_max));
+    let st = &pf.stable[j];
+    let u = at_stop(part, pf, m, j, stop);
+    let h = pf.radius(st.angle);
+    let state = State {
+        c: Vector::new(u, h + 1e-4 * body.r_max),
+        rot: -FRAC_PI_2 - st.angle,
+        v: Vector::ZERO,
+        w: 0.0,
+    };
+    let v = m.belt_speed;
+    let mut world = World::new(
+        body,
+        fence,
+        state,
+        v,
+        phys.belt_friction,
+        phys.fence_friction,
+    );
+    world.set_support(support);
+    let mut stepper = Stepper::new(body, phys, v);
+    let pivot = m.pivot;
+    let omega = alpha.signum() * rad(m.push_speed_deg);
+    let settle = 0.5;
+    let end = settle + alpha.abs() / omega.abs();
+    let angle_at = |t: f64| {
+        if t <= settle {
+            0.0
+        } else {
+            omega * (t - settle).min(end - settle)
+        }
+    };
+    let (mut t, mut steps) = (0.0, 0);
+    let mut at_start = None;
+    let (mut turned, mut moved): (f64, f64) = (0.0, 0.0);
+    while t < end - 1e-12 {
+        let a = angle_at(t);
+        let w = if t < settle { 0.0 } else { omega };
+        let vf = (world.state.c - icr(&pivot, a)).perp() * w;
+        let edge = if t < settle { settle } else { end };
+        let mut dt = stepper.next(&world.state, vf, w);
+        let left = edge - t;
+        if left < 1.5 * dt {
+            dt = if left > dt { left / 2.0 } else { left };
+        }
+        world.step(
+            dt,
+            &fence_pose(&pivot, a),
+            &fence_pose(&pivot, angle_at(t + dt)),
+        );
+        t += dt;
+        steps += 1;
+        if std::env::var_os("ONEJOC_PUSH_TRACE").is_some() {
+            let f = fence_pose(&pivot, a);
+            let cs: Vec<String> = world
+                .last_contacts()
+                .iter()
+                .map(|(p, n, j, sd)| {
+                    let q = f.inverse_transform_point(*p);
+                    let nn = f.inverse_transform_vector(*n);
+                    format!(
+                        "[{sd:?} ({:.2},{:.2}) n({:.2},{:.2}) j {:.4}]",
+                        q.x, q.y, nn.x, nn.y, j
+                    )
+                })
+                .collect();
+            let q = rel(&pivot, angle_at(t), &world.state);
+            eprintln!(
+                "t {t:.3} a {:.2} u {:.3} w {:.4} th {:.3} {}",
+                deg(a),
+                q.u,
+                q.w,
+                deg(q.theta),
+                cs.join(" ")
+            );
+        }
+        let now = rel(&pivot, angle_at(t), &world.state);
+        if t >= settle - 1e-12 {
+            let s0 = *at_start.get_or_insert(now);
+            turned = turned.max(angle::wrap_pi(now.theta - s0.theta).abs());
+            moved = moved.max(((now.u - s0.u).powi(2) + (now.w - s0.w).powi(2)).sqrt());
+        }
+    }
+    PushOutcome {
+        turned,
+        moved,
+        steps,
+    }
+}

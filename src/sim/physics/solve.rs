@@ -149,11 +149,17 @@ impl Problem<'_> {
     /// Solve, starting the fence friction's normal impulses at `warm`.
     pub fn solve(&self, warm: &[f64]) -> Solution {
         let n = self.rows.len();
-        let mut normal: Vec<f64> = (0..n).map(|k| warm.get(k).copied().unwrap_or(0.0)).collect();
+        let mut normal: Vec<f64> = (0..n)
+            .map(|k| warm.get(k).copied().unwrap_or(0.0))
+            .collect();
         let mut iterations = 0;
         let mut v = self.v0;
         let mut lam = vec![0.0; n];
-        let rounds = if self.mu_f > 0.0 && n > 0 { MAX_ROUNDS } else { 1 };
+        let rounds = if self.mu_f > 0.0 && n > 0 {
+            MAX_ROUNDS
+        } else {
+            1
+        };
         let mut from: Option<(Vector3<f64>, Vec<usize>)> = None;
         let mut last = vec![0.0; n];
         for round in 0..rounds {
@@ -166,7 +172,10 @@ impl Problem<'_> {
             iterations += it;
             v = vv;
             lam = ll;
-            let scale = lam.iter().chain(&normal).fold(1e-300_f64, |a, b| a.max(b.abs()));
+            let scale = lam
+                .iter()
+                .chain(&normal)
+                .fold(1e-300_f64, |a, b| a.max(b.abs()));
             let change = lam
                 .iter()
                 .zip(&normal)
@@ -285,7 +294,8 @@ impl Problem<'_> {
             }
             let mut alpha = amax;
             let mut backtracked = false;
-            while alpha > 1e-14 && self.objective(&(v + step * alpha), fw) > f - 1e-4 * alpha * dec {
+            while alpha > 1e-14 && self.objective(&(v + step * alpha), fw) > f - 1e-4 * alpha * dec
+            {
                 alpha *= 0.5;
                 backtracked = true;
             }
@@ -340,7 +350,11 @@ fn null_space(rows: &[Vector3<f64>]) -> Vec<Vector3<f64>> {
         0 => vec![Vector3::x(), Vector3::y(), Vector3::z()],
         1 => {
             let a = q[0];
-            let e = if a.x.abs() < 0.6 { Vector3::x() } else { Vector3::y() };
+            let e = if a.x.abs() < 0.6 {
+                Vector3::x()
+            } else {
+                Vector3::y()
+            };
             let z1 = (e - a * a.dot(&e)).normalize();
             vec![z1, a.cross(&z1)]
         }
@@ -373,7 +387,8 @@ fn project(v0: &Vector3<f64>, inv_m: &Vector3<f64>, rows: &[Row]) -> (Vector3<f6
             let a = nalgebra::DMatrix::from_fn(m, 3, |i, j| rows[work[i]].a[j]);
             let ami = nalgebra::DMatrix::from_fn(m, 3, |i, j| rows[work[i]].a[j] * inv_m[j]);
             let s = &ami * a.transpose();
-            let rhs = nalgebra::DVector::from_fn(m, |i, _| rows[work[i]].tau - rows[work[i]].a.dot(v0));
+            let rhs =
+                nalgebra::DVector::from_fn(m, |i, _| rows[work[i]].tau - rows[work[i]].a.dot(v0));
             let Some(l) = s
                 .clone()
                 .cholesky()
@@ -424,7 +439,11 @@ mod tests {
             mu_f: 0.0,
         };
         let s = p.solve(&[]);
-        assert!((s.v - Vector3::new(0.0, -20.0, 0.0)).norm() < 1e-5, "{:?}", s.v);
+        assert!(
+            (s.v - Vector3::new(0.0, -20.0, 0.0)).norm() < 1e-5,
+            "{:?}",
+            s.v
+        );
     }
 
     #[test]
@@ -442,7 +461,11 @@ mod tests {
             mu_f: 0.0,
         };
         let s = p.solve(&[]);
-        assert!((s.v - Vector3::new(0.0, -1.0, 0.0)).norm() < 1e-6, "{:?}", s.v);
+        assert!(
+            (s.v - Vector3::new(0.0, -1.0, 0.0)).norm() < 1e-6,
+            "{:?}",
+            s.v
+        );
     }
 
     #[test]

@@ -108,7 +108,9 @@ pub fn stop_height(pf: &PushFunction, r_max: f64) -> f64 {
             let (lo, hi) = hull
                 .iter()
                 .filter(|p| p.x >= far - 1e-9 * r_max)
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.y), b.max(p.y)));
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+                    (a.min(p.y), b.max(p.y))
+                });
             if lo.is_finite() {
                 top = top.max(h.clamp(lo, hi));
             }
@@ -227,6 +229,15 @@ impl<'a> World<'a> {
         }
     }
 
+    /// The last step's contacts: world point, normal (fence to part),
+    /// normal impulse, side.
+    pub fn last_contacts(&self) -> Vec<(Vector, Vector, f64, Side)> {
+        self.contacts
+            .iter()
+            .map(|c| (self.state.c + c.r, c.n, c.jn, c.side))
+            .collect()
+    }
+
     /// The fence's shape.
     pub fn fence(&self) -> &FenceShape {
         &self.fence
@@ -263,8 +274,7 @@ impl<'a> World<'a> {
         let fence_vel = |p: Vector| (disp.transform_point(p) - p) / dt;
         // How far the bodies can close in the step: the part's speed, the
         // fence's near the part, the belt's.
-        let reach = (st.v.length() + st.w.abs() * body.r_max)
-            .max(self.belt.length())
+        let reach = (st.v.length() + st.w.abs() * body.r_max).max(self.belt.length())
             + fence_vel(st.c).length()
             + (fence_vel(st.c + Vector::new(body.r_max, 0.0)) - fence_vel(st.c)).length();
         let prediction = 2.0 * reach * dt + 1e-3 * body.r_max;
@@ -298,7 +308,11 @@ impl<'a> World<'a> {
                 let p = p1.transform_point(tc.local_p1);
                 let r = p - st.c;
                 let n = -n1;
-                let key = (m.subshape1, m.subshape2, tc.fid1.0 ^ (tc.fid2.0 << 8) ^ k as u32);
+                let key = (
+                    m.subshape1,
+                    m.subshape2,
+                    tc.fid1.0 ^ (tc.fid2.0 << 8) ^ k as u32,
+                );
                 let (jn, jt) = self
                     .last
                     .iter()
@@ -321,17 +335,25 @@ impl<'a> World<'a> {
         let (sn, cs) = st.rot.sin_cos();
         let cap = self.mu_b * GRAVITY * dt / im;
         self.points.clear();
-        self.points.extend(self.support.points.iter().zip(&self.support.weights).map(|(p, wt)| {
-            Point {
-                r: [cs * p[0] - sn * p[1], sn * p[0] + cs * p[1]],
-                cap: cap * wt,
-            }
-        }));
+        self.points.extend(
+            self.support
+                .points
+                .iter()
+                .zip(&self.support.weights)
+                .map(|(p, wt)| Point {
+                    r: [cs * p[0] - sn * p[1], sn * p[0] + cs * p[1]],
+                    cap: cap * wt,
+                }),
+        );
         let skin = SKIN * body.r_max;
         self.rows.clear();
         self.rows.extend(self.contacts.iter().map(|c| {
             let e = c.gap - skin;
-            let target = if e >= 0.0 { -e / dt } else { -BAUMGARTE * e / dt };
+            let target = if e >= 0.0 {
+                -e / dt
+            } else {
+                -BAUMGARTE * e / dt
+            };
             let t = c.n.perp();
             Row {
                 a: Vector3::new(c.n.x, c.n.y, c.r.perp_dot(c.n)),
@@ -351,7 +373,11 @@ impl<'a> World<'a> {
             mu_f: self.mu_f,
         };
         let sol = problem.solve(&warm);
-        for (c, (&n, &f)) in self.contacts.iter_mut().zip(sol.normal.iter().zip(&sol.friction)) {
+        for (c, (&n, &f)) in self
+            .contacts
+            .iter_mut()
+            .zip(sol.normal.iter().zip(&sol.friction))
+        {
             c.jn = n;
             c.jt = f;
         }
@@ -374,7 +400,8 @@ impl<'a> World<'a> {
             }
         }
         self.last.clear();
-        self.last.extend(self.contacts.iter().map(|c| (c.key, c.jn, c.jt)));
+        self.last
+            .extend(self.contacts.iter().map(|c| (c.key, c.jn, c.jt)));
         self.last_dt = dt;
         self.state = State {
             c: st.c + v * dt,
@@ -399,7 +426,7 @@ mod tests {
 
     /// A 40 x 20 box resting on its long edge on a fence at `tilt`
     /// (radians, CW positive) with the center `u` along it.
-    fn on_fence(b: &Body, tilt: f64, u: f64) -> State {
+    fn on_fence(tilt: f64, u: f64) -> State {
         let a = -tilt;
         let (s, c) = a.sin_cos();
         State {
@@ -417,7 +444,7 @@ mod tests {
         let b = body(&BOX);
         for dt in [0.001, 0.01, 0.1] {
             let fence = FenceShape::new(300.0, b.r_max, b.r_max);
-            let mut w = World::new(&b, fence, on_fence(&b, 0.0, 30.0), 20.0, 0.3, 0.2);
+            let mut w = World::new(&b, fence, on_fence(0.0, 30.0), 20.0, 0.3, 0.2);
             let f = Pose::IDENTITY;
             // It settles at the contacts' skin, then stays.
             for _ in 0..100 {
@@ -432,8 +459,16 @@ mod tests {
                 t += dt;
             }
             let s = w.state;
-            assert!((s.c - s0.c).length() < 1e-5, "dt {dt}: moved {:?}", s.c - s0.c);
-            assert!((s.rot - s0.rot).abs() < 1e-7, "dt {dt}: turned {}", s.rot - s0.rot);
+            assert!(
+                (s.c - s0.c).length() < 1e-5,
+                "dt {dt}: moved {:?}",
+                s.c - s0.c
+            );
+            assert!(
+                (s.rot - s0.rot).abs() < 1e-7,
+                "dt {dt}: turned {}",
+                s.rot - s0.rot
+            );
         }
     }
 
@@ -441,7 +476,7 @@ mod tests {
     fn a_free_part_drifts_with_the_belt() {
         let b = body(&BOX);
         let fence = FenceShape::new(300.0, b.r_max, b.r_max);
-        let mut st = on_fence(&b, 0.0, 30.0);
+        let mut st = on_fence(0.0, 30.0);
         st.c.y += 100.0;
         st.v = Vector::new(5.0, 0.0);
         st.w = 0.3;
@@ -463,7 +498,7 @@ mod tests {
         let phi: f64 = 0.5;
         for (mu, dt) in [(0.0, 0.01), (0.2, 0.01), (0.2, 0.05), (0.0, 0.002)] {
             let fence = FenceShape::new(600.0, b.r_max, b.r_max);
-            let st = on_fence(&b, phi, -100.0);
+            let st = on_fence(phi, -100.0);
             let mut w = World::new(&b, fence, st, 20.0, 0.3, mu);
             let f = Pose::rotation(-phi);
             let mut t = 0.0;
@@ -474,8 +509,15 @@ mod tests {
             let along = Vector::new(phi.cos(), -phi.sin());
             let speed = w.state.v.dot(along);
             let want = 20.0 * (phi.sin() - mu * phi.cos());
-            assert!((speed - want).abs() < 1e-3 * want, "mu {mu} dt {dt}: {speed} vs {want}");
-            assert!((w.state.rot + phi).abs() < 1e-6, "turned {}", w.state.rot + phi);
+            assert!(
+                (speed - want).abs() < 1e-3 * want,
+                "mu {mu} dt {dt}: {speed} vs {want}"
+            );
+            assert!(
+                (w.state.rot + phi).abs() < 1e-6,
+                "turned {}",
+                w.state.rot + phi
+            );
         }
     }
 }
