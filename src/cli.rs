@@ -29,6 +29,13 @@ pub struct Cli {
     /// them off).
     #[arg(long, value_enum, default_value_t = onejoc::tui::theme::Palette::Dark)]
     pub theme: onejoc::tui::theme::Palette,
+    /// Show this physics trial over the plan's prediction (a seed as
+    /// `simulate --model physics --replay` takes it; the `t` key in the
+    /// dashboard).
+    #[arg(long, value_name = "SEED")]
+    pub trial: Option<u64>,
+    #[command(flatten)]
+    pub physics: PhysicsArgs,
     #[command(flatten)]
     pub opts: PlanArgs,
 }
@@ -165,6 +172,11 @@ pub enum Command {
         /// with this possible orientation (1 = the first; the `o` key).
         #[arg(long, value_name = "N", num_args = 0..=1, default_missing_value = "1")]
         push_view: Option<usize>,
+        /// Show this physics trial over the plan's prediction (the `t` key).
+        #[arg(long, value_name = "SEED")]
+        trial: Option<u64>,
+        #[command(flatten)]
+        physics: PhysicsArgs,
         #[command(flatten)]
         opts: PlanArgs,
     },

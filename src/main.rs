@@ -556,7 +556,9 @@ fn dashboard_init(
     plan_arg: Option<&Path>,
     args: &PlanArgs,
     palette: Palette,
+    (trial, physics): (Option<u64>, &cli::PhysicsArgs),
 ) -> Result<Init, Failure> {
+    let physics = physics.physics().map_err(msg)?;
     let (saved, plan_error) = match plan_arg {
         Some(p) => match load_plan(p) {
             Ok(f) => (Some((p.to_path_buf(), f)), None),
@@ -610,6 +612,8 @@ fn dashboard_init(
         palette,
         part_error,
         plan_error,
+        physics,
+        trial,
     })
 }
 
@@ -620,8 +624,9 @@ fn render_cmd(
     size: (u16, u16),
     push_view: Option<usize>,
     args: &PlanArgs,
+    trial: (Option<u64>, &cli::PhysicsArgs),
 ) -> Result<(), Failure> {
-    let init = dashboard_init(part, plan, args, Palette::Plain)?;
+    let init = dashboard_init(part, plan, args, Palette::Plain, trial)?;
     // A frame for a file that cannot be read is an error here.
     if let Some(e) = init.part_error.as_ref().or(init.plan_error.as_ref()) {
         return Err(msg(e.trim_start_matches("error: ")));
@@ -646,7 +651,13 @@ fn dashboard(cli: &Cli) -> Result<ExitCode, Failure> {
     } else {
         cli.theme
     };
-    let init = dashboard_init(cli.part.as_deref(), cli.plan.as_deref(), &cli.opts, palette)?;
+    let init = dashboard_init(
+        cli.part.as_deref(),
+        cli.plan.as_deref(),
+        &cli.opts,
+        palette,
+        (cli.trial, &cli.physics),
+    )?;
     let watch_part = init.part_path.clone();
     let watch_plan = init.plan_path.clone();
     let (app, fx) = App::new(init).map_err(Failure::Message)?;
@@ -770,6 +781,8 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
             phase,
             plan,
             push_view,
+            trial,
+            physics,
             opts,
         }) => render_cmd(
             part.as_deref(),
@@ -778,6 +791,7 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
             size,
             push_view,
             &opts,
+            (trial, &physics),
         )
         .map(|_| ExitCode::SUCCESS),
         None => dashboard(&cli),

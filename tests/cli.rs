@@ -503,8 +503,8 @@ fn simulate_reports_and_replays() {
         "{strict}"
     );
     assert_eq!(
-        strict["failures"]["unstable_push"]["steps"]["stage 1 push"],
-        200
+        strict["failures"]["unstable_push"]["steps"],
+        serde_json::json!([{"step": "stage 1 push", "count": 200}])
     );
     let unchecked = fast(&["--no-push-check"]);
     assert_eq!(unchecked["successes"], 200);

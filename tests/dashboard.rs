@@ -635,3 +635,126 @@ fn themes_for_dark_and_light_terminals_and_none() {
     assert_ne!(d.class(2), l.class(2));
     assert_eq!(p.class(3), ratatui::style::Color::Reset);
 }
+
+// Issue 15: a physics trial over the plan's prediction.
+
+#[test]
+fn t_shows_a_physics_trial_over_the_prediction_and_hides_it() {
+    let mut a = open(debug_init("plans/right_triangle.toml", None)).unwrap();
+    send(&mut a, Msg::Resize(120, 40));
+    assert!(a.trial.is_none());
+    let fx = key(&mut a, KeyCode::Char('t'));
+    settle(&mut a, fx);
+    let t = a.trial.as_ref().unwrap();
+    let st = t.shown.as_ref().expect("the trial ran");
+    // The trial is the one `simulate --model physics --replay SEED` runs:
+    // the first of `--seed 1`.
+    assert_eq!(t.seed, onejoc::sim::trials::trial_seed(1, 0));
+    let shown = a.shown.as_ref().unwrap();
+    let m = &shown.opts.machine;
+    let bench = onejoc::sim::trials::Bench::new(
+        &a.part,
+        &a.pf,
+        &shown.sim,
+        m,
+        onejoc::sim::trials::Model::Physics(a.physics),
+    )
+    .unwrap();
+    let again = onejoc::sim::trials::one_trial_on(
+        &a.part,
+        &a.pf,
+        &shown.sim,
+        m,
+        Default::default(),
+        &bench,
+        t.seed,
+        true,
+    );
+    assert_eq!(st.physical, again);
+    let f = frame(&a, 120, 40);
+    assert!(f.contains("physics trial, seed"), "{f}");
+    assert!(f.contains("physics") && f.contains("plan"), "{f}");
+    // The part view draws the trial and its prediction, nothing else.
+    let sc = onejoc::tui::scene::Scene::of(&a);
+    assert_eq!(sc.poses.len(), 2, "{:?}", sc.poses);
+    // T: the next trial.
+    let fx = key(&mut a, KeyCode::Char('T'));
+    settle(&mut a, fx);
+    assert_eq!(
+        a.trial.as_ref().unwrap().seed,
+        onejoc::sim::trials::trial_seed(1, 1)
+    );
+    key(&mut a, KeyCode::Char('t'));
+    assert!(a.trial.is_none());
+    assert!(!frame(&a, 120, 40).contains("physics trial, seed"));
+}
+
+#[test]
+fn a_failing_trial_is_marked_where_it_parts_from_the_plan() {
+    use onejoc::sim::physics::Physics;
+    use onejoc::sim::trials::{Bench, Model, Noise, trials_on};
+    let physics = Physics {
+        fence_friction: 0.3,
+        ..Physics::default()
+    };
+    // A failing trial of the 8-gon's plan on a fence with this much
+    // friction, as `simulate --model physics` finds it.
+    let i = debug_init("plans/octagon.toml", None);
+    let (part, file) = (i.part.clone(), i.saved.clone().unwrap().1);
+    let pf = onejoc::mechanics::PushFunction::from_part(&part).unwrap();
+    let m = file.options.machine.clone();
+    let prog = onejoc::sim::Program::of_file(&part, &pf, &file, &m);
+    let bench = Bench::new(&part, &pf, &prog, &m, Model::Physics(physics)).unwrap();
+    let rep = trials_on(
+        &part,
+        &pf,
+        &prog,
+        &m,
+        Noise::default(),
+        &bench,
+        12,
+        1,
+        &|| {},
+    );
+    let (mode, c) = rep.failures.iter().next().expect("some trial fails");
+    let mut i = i;
+    i.physics = physics;
+    i.trial = Some(c.example_seed);
+    let mut a = open(i).unwrap();
+    send(&mut a, Msg::Resize(120, 40));
+    let st = a
+        .trial
+        .as_ref()
+        .unwrap()
+        .shown
+        .clone()
+        .expect("the trial ran");
+    assert_eq!(st.physical.failure.map(|f| f.name()), Some(mode.as_str()));
+    let d = st.differs.clone().expect("it parts from the plan");
+    let anomaly = st.physical.anomaly.clone().unwrap();
+    assert_eq!(d.step, anomaly.step);
+    assert_eq!(d.what, anomaly.what);
+    // The timeline marks the step ≠, the state panel says what happened,
+    // and n goes there.
+    send(
+        &mut a,
+        Msg::Seek {
+            step: 0,
+            phase: 1.0,
+        },
+    );
+    key(&mut a, KeyCode::Char('n'));
+    let mut steps = 0;
+    while a.step < d.step && steps < 40 {
+        key(&mut a, KeyCode::Char('n'));
+        steps += 1;
+    }
+    assert_eq!(a.step, d.step);
+    let f = frame(&a, 120, 40);
+    let line = f
+        .lines()
+        .find(|l| l.contains(&format!("{:>2} stage", d.step + 1)))
+        .unwrap();
+    assert!(line.contains('≠'), "{line}");
+    assert!(f.contains(&format!("≠ step {}:", d.step + 1)), "{f}");
+}

@@ -392,8 +392,8 @@ fn halving_the_time_step_changes_no_trials_outcome_on_the_shipped_plans() {
             // The outcome: where it first went wrong (after a slip the
             // rest is chaos: a part that slid 100 mm and was struck may
             // land anywhere), else where it ended.
-            let outcome = |r: &onejoc::sim::Run| match r.anomaly {
-                Some(a) => (Some(a), None),
+            let outcome = |r: &onejoc::sim::Run| match &r.anomaly {
+                Some(a) => (Some((a.step, a.failure)), None),
                 None => (None, r.final_deg.map(|x| (x * 1e3).round())),
             };
             let (a, b) = (run(1.0, ts), run(0.5, ts));

@@ -667,6 +667,30 @@ fn readme_frames_are_what_render_draws() {
             "README does not show {file}"
         );
     }
+    // A physics trial over the plan's prediction, mid-tilt where it turns.
+    let mut i = saved_init("plans/octagon.toml", None);
+    i.trial = Some(2542264813216185);
+    let frame = render_frame(
+        i,
+        FrameRequest {
+            step: 8,
+            phase: 0.3,
+            size: (100, 32),
+            push_view: None,
+        },
+    )
+    .unwrap();
+    let file = "assets/trial_octagon_step8.txt";
+    assert_eq!(
+        frame,
+        std::fs::read_to_string(file).unwrap(),
+        "{file} is stale: regenerate with tools/update_frames.sh"
+    );
+    assert!(
+        readme.contains(frame.trim_end()),
+        "README does not show {file}"
+    );
+    assert!(frame.contains("≠ step 8: stage 3: turned"), "{frame}");
 }
 
 /// The part view draws the simulator's runs: each pose is where

@@ -59,7 +59,11 @@ pub fn trials_text(name: &str, rep: &TrialReport, top: Option<f64>) -> String {
     }
     s.push('\n');
     for (mode, c) in &rep.failures {
-        let at: Vec<String> = c.steps.iter().map(|(k, n)| format!("{k} ×{n}")).collect();
+        let at: Vec<String> = c
+            .steps
+            .iter()
+            .map(|k| format!("{} ×{}", k.step, k.count))
+            .collect();
         s.push_str(&format!(
             "failure {mode}: {} (replay: --replay {}){}\n",
             c.count,
@@ -81,9 +85,15 @@ pub fn trials_text(name: &str, rep: &TrialReport, top: Option<f64>) -> String {
         ));
     }
     if rep.unguaranteed > 0 {
-        let speed = top.map_or("unknown".to_string(), |v| format!("{v:.2} mm/s"));
+        let what = match top {
+            Some(v) if v > 0.0 => format!(
+                "(top belt speed {v:.2} mm/s); run --model physics, or slow the belt to {v:.2} mm/s"
+            ),
+            Some(_) => "(no belt speed makes them stable on this fence: the resting edges are short); run --model physics, or a longer fence (--fence-length)".to_string(),
+            None => "; run --model physics".to_string(),
+        };
         s.push_str(&format!(
-            "pushes not guaranteed for every pressure distribution in {} of {} trials (top belt speed {speed}); run --model physics, or slow the belt to {speed}\n",
+            "pushes not guaranteed for every pressure distribution in {} of {} trials {what}\n",
             rep.unguaranteed, rep.trials
         ));
     }
@@ -113,40 +123,77 @@ tilts up to 45°; belt friction {}, {} pressure; {} trials per row from random s
             pl.paper[1]
         ));
     }
-    s.push_str(&format!(
-        "\n{:<15} {:>7}  {:>14}  {:>15}  {:<9}  failures\n",
-        "part", "fence μ", "successes", "95% CI", "paper"
-    ));
-    for c in &e.cells {
-        let r = &c.report;
-        let paper = e
-            .plans
-            .iter()
-            .find(|p| p.part == c.part)
-            .map_or(String::new(), |p| format!("{}/{}", p.paper[0], p.paper[1]));
-        let fails: Vec<String> = r
-            .failures
-            .iter()
-            .map(|(m, k)| format!("{m} {}", k.count))
-            .collect();
-        s.push_str(&format!(
-            "{:<15} {:>7.2}  {:>14}  {:>15}  {:<9}  {}\n",
-            c.part,
-            c.fence_friction,
-            format!(
-                "{}/{} ({:.0}%)",
-                r.successes,
-                r.trials,
-                100.0 * r.success_rate
-            ),
-            format!("{:.0}%..{:.0}%", 100.0 * r.ci95[0], 100.0 * r.ci95[1]),
-            paper,
-            if fails.is_empty() {
-                "none".to_string()
-            } else {
-                fails.join(", ")
-            }
-        ));
+    let rows: Vec<[String; 6]> = e
+        .cells
+        .iter()
+        .map(|c| {
+            let r = &c.report;
+            let paper = e
+                .plans
+                .iter()
+                .find(|p| p.part == c.part)
+                .map_or(String::new(), |p| format!("{}/{}", p.paper[0], p.paper[1]));
+            let fails: Vec<String> = r
+                .failures
+                .iter()
+                .map(|(m, k)| format!("{m} {}", k.count))
+                .collect();
+            [
+                c.part.clone(),
+                format!("{:.2}", c.fence_friction),
+                format!(
+                    "{}/{} ({:.0}%)",
+                    r.successes,
+                    r.trials,
+                    100.0 * r.success_rate
+                ),
+                format!("{:.1}%..{:.1}%", 100.0 * r.ci95[0], 100.0 * r.ci95[1]),
+                paper,
+                if fails.is_empty() {
+                    "none".to_string()
+                } else {
+                    fails.join(", ")
+                },
+            ]
+        })
+        .collect();
+    let head = [
+        "part",
+        "fence μ",
+        "successes",
+        "95% CI",
+        "paper",
+        "failures",
+    ];
+    let w: Vec<usize> = (0..5)
+        .map(|i| {
+            rows.iter()
+                .map(|r| r[i].chars().count())
+                .chain([head[i].chars().count()])
+                .max()
+                .unwrap_or(0)
+        })
+        .collect();
+    let line = |r: [&str; 6]| {
+        format!(
+            "{:<w0$}  {:>w1$}  {:>w2$}  {:>w3$}  {:<w4$}  {}\n",
+            r[0],
+            r[1],
+            r[2],
+            r[3],
+            r[4],
+            r[5],
+            w0 = w[0],
+            w1 = w[1],
+            w2 = w[2],
+            w3 = w[3],
+            w4 = w[4]
+        )
+    };
+    s.push('\n');
+    s.push_str(&line(head));
+    for r in &rows {
+        s.push_str(&line([&r[0], &r[1], &r[2], &r[3], &r[4], &r[5]]));
     }
     s.push_str(&format!(
         "\nthe paper: {}.\n",

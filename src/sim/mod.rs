@@ -123,10 +123,10 @@ impl Failure {
                 "the part left the fence: a longer fence (--fence-length), or smaller pushes"
             }
             Failure::CatchTooLong => {
-                "a catch took longer than the program waits: plan again for this part and machine"
+                "a catch took longer than the program waits (a push off its range leaves the part near an unstable orientation): keep the push error within the plan's tolerance, or plan again"
             }
             Failure::WrongOrientation => {
-                "the plan does not orient this part: plan again for it (onejoc plan)"
+                "the part ended in another orientation: the errors exceed the plan's tolerances (plan shows them), or the plan does not orient this part"
             }
             Failure::UnstablePush => {
                 "the fence and stop cannot hold the part for every pressure distribution: slow the belt below the top belt speed, or see how often it matters with --model physics"
@@ -187,14 +187,27 @@ pub struct Run {
     /// Kinematic model, pushes checked but not strictly: some push of this
     /// run was not guaranteed stable for every pressure distribution.
     pub unguaranteed: bool,
-    /// Physics: the first thing that went wrong and in which plan step,
-    /// also when the part still ended where the plan says (it recovered).
-    pub anomaly: Option<(usize, Failure)>,
+    /// The first thing that went wrong, also when the part still ended
+    /// where the plan says (the physics: it recovered).
+    pub anomaly: Option<Anomaly>,
     /// Events, if recorded.
     pub events: Vec<Event>,
     /// The part's motion, if recorded.
     #[serde(skip)]
     pub track: Option<Track>,
+}
+
+/// The first thing that went wrong in a run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Anomaly {
+    /// The plan step (index into [`crate::plan::program::Step::all`]).
+    pub step: usize,
+    /// When, s.
+    pub t: f64,
+    /// How.
+    pub failure: Failure,
+    /// In words, as the run's events have it.
+    pub what: String,
 }
 
 /// Noise on the commands of one run: each push and tilt gets its own

@@ -85,7 +85,15 @@ impl Runner<'_> {
             time: at,
             failed_step: failure.map(|_| self.step),
             unguaranteed: self.unguaranteed,
-            anomaly: failure.map(|f| (self.step, f)),
+            anomaly: failure.map(|f| super::Anomaly {
+                step: self.step,
+                t: at,
+                failure: f,
+                what: self
+                    .events
+                    .last()
+                    .map_or_else(|| f.name().to_string(), |e| e.what.clone()),
+            }),
             events: self.events,
             track: self.record.then_some(self.track),
         }

@@ -84,8 +84,17 @@ pub struct ModeCount {
     pub count: usize,
     /// The seed of the first one, to replay with `--replay`.
     pub example_seed: u64,
-    /// Where they failed: counts per plan step (`stage 2 tilt`).
-    pub steps: BTreeMap<String, usize>,
+    /// Where they failed: counts per plan step, in plan order.
+    pub steps: Vec<StepCount>,
+}
+
+/// How many trials failed (or began to) in one plan step.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StepCount {
+    /// The step, e.g. `stage 2 tilt`.
+    pub step: String,
+    /// Trials.
+    pub count: usize,
 }
 
 /// The result of a batch of trials.
@@ -386,7 +395,13 @@ pub fn trials_on(
                     ModeCount {
                         count,
                         example_seed,
-                        steps: at.into_iter().map(|(k, c)| (step_name(k), c)).collect(),
+                        steps: at
+                            .into_iter()
+                            .map(|(k, count)| StepCount {
+                                step: step_name(k),
+                                count,
+                            })
+                            .collect(),
                     },
                 )
             })

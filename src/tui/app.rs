@@ -10,10 +10,10 @@ use ratatui::crossterm::event::{
     KeyCode, KeyEvent, KeyEventKind, KeyModifiers, MouseButton, MouseEvent, MouseEventKind,
 };
 
-use super::jobs::{AnalysisJob, Job, JobDone, JobKind, PictureJob, PlanJob};
+use super::jobs::{AnalysisJob, Job, JobDone, JobKind, PictureJob, PlanJob, TrialJob};
 use super::keys::{Action, Hint, action_for};
 use super::layout::Areas;
-pub use super::model::{Saved, Shown, ShownRun};
+pub use super::model::{Saved, Shown, ShownRun, ShownTrial};
 pub use super::msg::{Effect, Msg};
 use crate::angle::{deg, rad};
 use crate::mechanics::PushFunction;
@@ -22,6 +22,7 @@ use crate::plan::file::{PlanFile, parse_plan, sha256_hex};
 pub use crate::plan::program::{Step, StepKind};
 use crate::plan::replay::StageTrace;
 use crate::plan::{self, PlanOptions, Preset};
+use crate::sim::physics::Physics;
 use crate::stability::{PlanStability, PushPicture, PushStage, StageReport};
 
 /// Largest grid of the stable-push view's region map.
@@ -60,6 +61,10 @@ pub struct Init {
     /// The plan file could not be loaded: why (the dashboard waits for a
     /// good save of it).
     pub plan_error: Option<String>,
+    /// The physics of the trials the `t` key runs.
+    pub physics: Physics,
+    /// A physics trial to show from the start (`--trial SEED`).
+    pub trial: Option<u64>,
 }
 
 impl Init {
@@ -79,6 +84,8 @@ impl Init {
             palette: super::theme::Palette::Plain,
             part_error: None,
             plan_error: None,
+            physics: Physics::default(),
+            trial: None,
         }
     }
 }
@@ -232,6 +239,23 @@ pub struct App {
     pub pushes: Option<PlanStability>,
     /// Which plan is on screen (counts replans).
     pub generation: u64,
+    /// The physics of the trials `t` runs.
+    pub physics: Physics,
+    /// The physics trial on screen (the `t` key), if any.
+    pub trial: Option<Trial>,
+}
+
+/// A physics trial the dashboard shows over the plan's prediction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trial {
+    /// Its seed (as `simulate --model physics --replay` takes it).
+    pub seed: u64,
+    /// Which trial of `simulate --seed 1` it is, when `T` chose it.
+    pub index: Option<u64>,
+    /// The trial, once its job has answered for the plan on screen.
+    pub shown: Option<ShownTrial>,
+    /// Why it could not run.
+    pub error: Option<String>,
 }
 
 /// Where `s` saves a plan for the part file `part`: the `plans/` folder of
@@ -264,6 +288,13 @@ impl App {
             center_from_file: init.center_from_file,
             pushes: None,
             generation: 0,
+            physics: init.physics,
+            trial: init.trial.map(|seed| Trial {
+                seed,
+                index: None,
+                shown: None,
+                error: None,
+            }),
             part: init.part,
             pf,
             part_ok: init.part_error.is_none(),
@@ -456,16 +487,68 @@ impl App {
         }
         let stages: Vec<PushStage> = PushStage::of_trace(&self.pf, &shown.trace);
         self.shown = Some(shown);
+        // A trial on screen is run again on the new plan.
+        let mut fx = self.trial_job();
         if stages.is_empty() {
-            return vec![];
+            return fx;
         }
-        vec![Effect::Spawn(Job::Analysis(Box::new(AnalysisJob {
+        fx.push(Effect::Spawn(Job::Analysis(Box::new(AnalysisJob {
             generation: self.generation,
             part: self.part.clone(),
             pf: self.pf.clone(),
             stages,
             machine: self.opts.machine.clone(),
+        }))));
+        fx
+    }
+
+    /// The job that runs the trial on screen for the plan on screen.
+    fn trial_job(&mut self) -> Vec<Effect> {
+        let (Some(t), Some(shown)) = (&mut self.trial, &self.shown) else {
+            return vec![];
+        };
+        if shown.failure.is_some() {
+            t.shown = None;
+            t.error = Some("no plan to run a trial of".into());
+            return vec![];
+        }
+        t.shown = None;
+        t.error = None;
+        vec![Effect::Spawn(Job::Trial(Box::new(TrialJob {
+            generation: self.generation,
+            part: self.part.clone(),
+            pf: self.pf.clone(),
+            program: shown.sim.clone(),
+            machine: shown.opts.machine.clone(),
+            physics: self.physics,
+            seed: t.seed,
         })))]
+    }
+
+    /// `t`: show a physics trial (the `--trial` seed, else the first trial
+    /// of `simulate --seed 1`), or hide it; `T`: the next trial.
+    fn toggle_trial(&mut self, next: bool) -> Vec<Effect> {
+        let index = match (&self.trial, next) {
+            (Some(_), false) => {
+                self.trial = None;
+                self.say("physics trial hidden (t shows it again)");
+                return vec![];
+            }
+            (Some(t), true) => t.index.map_or(0, |i| i + 1),
+            (None, _) => 0,
+        };
+        let seed = crate::sim::trials::trial_seed(1, index);
+        self.trial = Some(Trial {
+            seed,
+            index: Some(index),
+            shown: None,
+            error: None,
+        });
+        self.say(format!(
+            "physics trial {} (seed {seed}): simulating…",
+            index + 1
+        ));
+        self.trial_job()
     }
 
     /// The analysis of the current step's stage, once it has come.
@@ -670,6 +753,40 @@ impl App {
                 }
                 self.push_picture = Some((stage, case, *picture));
                 self.push_picture_size = size;
+            }
+            JobDone::Trial {
+                generation,
+                seed,
+                trial,
+            } if generation == self.generation => {
+                let Some(t) = self.trial.as_mut().filter(|t| t.seed == seed) else {
+                    return vec![];
+                };
+                match trial {
+                    Ok(st) => {
+                        let what = match &st.differs {
+                            Some(d) => format!(
+                                "physics trial (seed {seed}): parts from the plan at step {}: {}",
+                                d.step + 1,
+                                d.what
+                            ),
+                            None => format!(
+                                "physics trial (seed {seed}): follows the plan to the end{}",
+                                match st.physical.final_deg {
+                                    Some(f) => format!(" ({f:.1}°)"),
+                                    None => String::new(),
+                                }
+                            ),
+                        };
+                        t.shown = Some(*st);
+                        t.error = None;
+                        self.say(what);
+                    }
+                    Err(e) => {
+                        t.error = Some(e.clone());
+                        self.warn(format!("error: {e}"));
+                    }
+                }
             }
             JobDone::Cancelled(JobKind::Picture) => self.picture_asked = None,
             _ => {}
@@ -928,6 +1045,8 @@ impl App {
                     self.push_case += 1;
                 }
             }
+            Action::Trial => return self.toggle_trial(false),
+            Action::NextTrial => return self.toggle_trial(true),
             Action::Help => self.overlay = Overlay::Help(0),
             Action::Escape => return self.escape(),
             Action::Quit => self.quit = true,
@@ -1084,15 +1203,26 @@ impl App {
             .and_then(Shown::break_step)
             .filter(|&b| b > self.step || (b == self.step && self.phase < 1.0));
         let bp = (self.step + 1..n).find(|&i| self.breakpoint_at(i).is_some());
-        let to = match (brk, bp) {
-            (Some(a), Some(b)) => Some(a.min(b)),
-            (a, b) => a.or(b),
-        };
+        // A physics trial on screen stops where it parts from the plan.
+        let differs = self
+            .trial
+            .as_ref()
+            .and_then(|t| t.shown.as_ref()?.differs.clone())
+            .filter(|d| d.step > self.step);
+        let to = [brk, bp, differs.as_ref().map(|d| d.step)]
+            .into_iter()
+            .flatten()
+            .min();
         self.playing = false;
         match to {
             Some(i) => {
                 self.go(i);
-                if Some(i) == brk {
+                if let Some(d) = differs.filter(|d| d.step == i) {
+                    self.say(format!(
+                        "the physics trial parts from the plan here: {}",
+                        d.what
+                    ));
+                } else if Some(i) == brk {
                     if let Some(b) = self.shown.as_ref().and_then(|s| s.trace.verdict.broken()) {
                         let text = format!("breaks here: {b}");
                         self.say(text);
@@ -1312,9 +1442,9 @@ impl App {
     /// Where run `run` has the part at `phase` of step `step`.
     pub fn run_pose(&self, run: usize, step: usize, phase: f64) -> Option<crate::sim::PartPose> {
         let shown = self.shown.as_ref()?;
-        let ps = shown.program.steps.get(step)?;
+        let ps = shown.program().steps.get(step)?;
         let t = ps.start + phase.clamp(0.0, 1.0) * ps.duration();
-        let fence = shown.program.fence_at(t).0;
+        let fence = shown.program().fence_at(t).0;
         let track = shown.runs.get(run)?.run.track.as_ref()?;
         track.pose_at(&self.pf, &shown.opts.machine.pivot, t, fence)
     }

@@ -27,6 +27,8 @@ pub enum JobKind {
     Analysis,
     /// The stable-push view's picture.
     Picture,
+    /// A physics trial.
+    Trial,
 }
 
 /// Plan the part (or replay the saved plan) and simulate the runs.
@@ -88,6 +90,26 @@ pub struct PictureJob {
     pub size: (u16, u16),
 }
 
+/// One physics trial of the plan on screen, and the planner's prediction
+/// from the same start.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrialJob {
+    /// The plan it is for.
+    pub generation: u64,
+    /// The part.
+    pub part: Part,
+    /// Its push function.
+    pub pf: PushFunction,
+    /// The plan as the simulators run it.
+    pub program: crate::sim::Program,
+    /// The machine.
+    pub machine: Machine,
+    /// The physics.
+    pub physics: crate::sim::physics::Physics,
+    /// The trial's seed (as `simulate --replay` takes it).
+    pub seed: u64,
+}
+
 /// A job.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Job {
@@ -97,6 +119,8 @@ pub enum Job {
     Analysis(Box<AnalysisJob>),
     /// A picture.
     Picture(Box<PictureJob>),
+    /// A physics trial.
+    Trial(Box<TrialJob>),
 }
 
 /// A job's answer.
@@ -129,6 +153,15 @@ pub enum JobDone {
         /// It.
         picture: Box<PushPicture>,
     },
+    /// A physics trial and the prediction.
+    Trial {
+        /// For which plan.
+        generation: u64,
+        /// The trial's seed.
+        seed: u64,
+        /// The trial, or why there is none.
+        trial: Result<Box<super::model::ShownTrial>, String>,
+    },
     /// The job was cancelled.
     Cancelled(JobKind),
 }
@@ -140,6 +173,7 @@ impl Job {
             Job::Plan(_) => JobKind::Plan,
             Job::Analysis(_) => JobKind::Analysis,
             Job::Picture(_) => JobKind::Picture,
+            Job::Trial(_) => JobKind::Trial,
         }
     }
 
@@ -181,6 +215,14 @@ impl Job {
                     None => JobDone::Cancelled(JobKind::Analysis),
                 }
             }
+            Job::Trial(j) => JobDone::Trial {
+                generation: j.generation,
+                seed: j.seed,
+                trial: super::model::ShownTrial::new(
+                    &j.part, &j.pf, &j.program, &j.machine, j.physics, j.seed,
+                )
+                .map(Box::new),
+            },
             Job::Picture(j) => JobDone::Picture {
                 generation: j.generation,
                 stage: j.stage,

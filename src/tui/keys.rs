@@ -68,6 +68,10 @@ pub enum Action {
     PushView,
     /// Show the next possible orientation in the stable-push view.
     NextCase,
+    /// Show or hide a physics trial over the plan's prediction.
+    Trial,
+    /// The next physics trial.
+    NextTrial,
     /// Show or hide the help.
     Help,
     /// Cancel: close, stop planning, drop the selection.
@@ -320,6 +324,20 @@ pub const KEYS: &[Binding] = &[
         help: "stable-push view: next possible orientation",
         action: Action::NextCase,
         hint: ("o next orientation", &[Hint::PushView]),
+    },
+    Binding {
+        keys: &[(KeyCode::Char('t'), NONE)],
+        label: "t",
+        help: "physics trial: the part as the rigid-body simulation moves it, over the plan's prediction (dimmed), the first step where they differ marked ≠; t again hides it",
+        action: Action::Trial,
+        hint: ("t trial", &[Hint::Debug]),
+    },
+    Binding {
+        keys: &[(KeyCode::Char('T'), NONE), (KeyCode::Char('T'), SHIFT)],
+        label: "T",
+        help: "the next physics trial (another start, as simulate --model physics runs them)",
+        action: Action::NextTrial,
+        hint: ("", &[]),
     },
     Binding {
         keys: &[

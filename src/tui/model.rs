@@ -15,6 +15,9 @@ use crate::plan::program::{FenceProgram, Step, StepKind};
 use crate::plan::replay::{Commands, Trace, replay, replay_file};
 use crate::plan::report::PlanFigures;
 use crate::plan::{self, Plan, PlanOptions, PlanOutcome, Planner};
+use crate::sim::physics::Physics;
+use crate::sim::physics::compare::{Difference, first_difference};
+use crate::sim::trials::{Bench, Model, Noise, one_trial_on};
 use crate::sim::{Perturbation, Program, Run, Start, run, start_range};
 
 /// A saved plan being debugged.
@@ -38,6 +41,49 @@ pub struct ShownRun {
     pub run: Run,
 }
 
+/// A physics trial on screen: the trial and the planner's prediction from
+/// the same start (the kinematic model), both recorded, and where they
+/// first differ.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShownTrial {
+    /// The seed (as `simulate --replay` takes it).
+    pub seed: u64,
+    /// The physics it ran under.
+    pub physics: Physics,
+    /// The physics trial.
+    pub physical: Run,
+    /// The prediction.
+    pub predicted: Run,
+    /// Where the trial first parts from the prediction.
+    pub differs: Option<Difference>,
+}
+
+impl ShownTrial {
+    /// Run trial `seed` of `prog` under `physics`, and the prediction.
+    pub fn new(
+        part: &Part,
+        pf: &PushFunction,
+        prog: &Program,
+        m: &Machine,
+        physics: Physics,
+        seed: u64,
+    ) -> Result<ShownTrial, String> {
+        let noise = Noise::default();
+        let phys = Bench::new(part, pf, prog, m, Model::Physics(physics))?;
+        let kin = Bench::new(part, pf, prog, m, Model::Kinematic)?;
+        let physical = one_trial_on(part, pf, prog, m, noise, &phys, seed, true);
+        let predicted = one_trial_on(part, pf, prog, m, noise, &kin, seed, true);
+        let differs = first_difference(pf, &prog.fence, &m.pivot, &physical, &predicted);
+        Ok(ShownTrial {
+            seed,
+            physics,
+            physical,
+            predicted,
+            differs,
+        })
+    }
+}
+
 /// The plan on screen.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Shown {
@@ -52,8 +98,9 @@ pub struct Shown {
     /// The plan as a value (a fresh plan, or a saved one that still
     /// orients the part), for its figures and for saving.
     pub plan: Option<Plan>,
-    /// The fence's program.
-    pub program: FenceProgram,
+    /// The plan as the simulators run it (its fence program is the
+    /// timeline's clock).
+    pub sim: Program,
     /// Tolerances, robustness and cycle time, when there is a plan.
     pub figures: Option<PlanFigures>,
     /// One run per possible orientation at the start.
@@ -180,12 +227,17 @@ impl Shown {
             trace,
             failure,
             plan,
-            program: program.fence,
+            sim: program,
             figures,
             runs,
             steps,
             notes,
         }
+    }
+
+    /// The fence's program.
+    pub fn program(&self) -> &FenceProgram {
+        &self.sim.fence
     }
 
     /// The possible orientations (classes) after step `i`.

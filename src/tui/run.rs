@@ -127,6 +127,7 @@ fn kind_of(done: &JobDone) -> JobKind {
         JobDone::Planned { .. } => JobKind::Plan,
         JobDone::Analysis { .. } => JobKind::Analysis,
         JobDone::Picture { .. } => JobKind::Picture,
+        JobDone::Trial { .. } => JobKind::Trial,
         JobDone::Cancelled(k) => *k,
     }
 }

@@ -10,9 +10,23 @@ use crate::machine::Pivot;
 use crate::mechanics::tilt::Stop;
 use crate::sim::Failure;
 
+/// Whose pose it is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PoseKind {
+    /// One of the dashboard's runs (the kinematic model, from a start in
+    /// each possible orientation).
+    Run,
+    /// A physics trial's prediction (the kinematic model from its start).
+    Predicted,
+    /// The physics trial.
+    Physical,
+}
+
 /// One drawn pose of the part.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Pose {
+    /// Whose pose it is.
+    pub kind: PoseKind,
     /// Which of the dashboard's runs it is.
     pub run: usize,
     /// Symmetry class shown as the label and color (of the stable edge it
@@ -73,11 +87,11 @@ impl Scene {
         let Some(shown) = &app.shown else {
             return sc;
         };
-        let Some(ps) = shown.program.steps.get(step) else {
+        let Some(ps) = shown.program().steps.get(step) else {
             return sc;
         };
         sc.time = ps.start + phase.clamp(0.0, 1.0) * ps.duration();
-        sc.fence_angle = shown.program.fence_at(sc.time).0;
+        sc.fence_angle = shown.program().fence_at(sc.time).0;
         sc.stop = match ps.step.kind {
             StepKind::Tilt | StepKind::Push => ps
                 .step
@@ -87,6 +101,35 @@ impl Scene {
             StepKind::FinalTilt => Some(shown.trace.final_tilt.0.stop()),
             _ => None,
         };
+        // A physics trial on screen: it, over its prediction.
+        if let Some(tr) = app.trial.as_ref().and_then(|t| t.shown.as_ref()) {
+            for (kind, run) in [
+                (PoseKind::Predicted, &tr.predicted),
+                (PoseKind::Physical, &tr.physical),
+            ] {
+                let Some(track) = &run.track else { continue };
+                // The prediction leaves the view after the step where the
+                // model fails; the physics stays where it is.
+                if kind == PoseKind::Predicted && track.failed.is_some_and(|(s, _, _)| step > s) {
+                    continue;
+                }
+                let Some(p) = track.pose_at(pf, &sc.pivot, sc.time, sc.fence_angle) else {
+                    continue;
+                };
+                sc.poses.push(Pose {
+                    kind,
+                    run: 0,
+                    class: p.toward.map_or(0, |j| pf.class_of(j)),
+                    center: p.center,
+                    rot: p.rot,
+                    resting: p.resting,
+                    failed: track
+                        .failed
+                        .and_then(|(_, at, f)| (sc.time >= at).then_some(f)),
+                });
+            }
+            return sc;
+        }
         for (i, r) in shown.runs.iter().enumerate() {
             let Some(track) = &r.run.track else { continue };
             // A run that failed stays where it failed on the fence,
@@ -100,6 +143,7 @@ impl Scene {
                 continue;
             };
             let pose = Pose {
+                kind: PoseKind::Run,
                 run: i,
                 class: p.toward.map_or(r.class, |j| pf.class_of(j)),
                 center: p.center,

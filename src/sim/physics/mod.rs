@@ -25,6 +25,7 @@
 //! ([`crate::sim::Failure`]'s physics modes).
 
 pub mod body;
+pub mod compare;
 pub mod run;
 pub mod solve;
 pub mod world;

@@ -20,7 +20,7 @@ use crate::part::samples::Lcg;
 use crate::plan::program::{StepKind, at_stop};
 use crate::sim::program::Program;
 use crate::sim::track::{FLUSH_TOL, PartMotion, Sample, Track, resting_on};
-use crate::sim::{Event, Failure, Perturbation, Run, Start, gauss};
+use crate::sim::{Anomaly, Event, Failure, Perturbation, Run, Start, gauss};
 use crate::stability::{Rig, rig::push_angles};
 
 /// Largest step: the time the belt takes to carry the part this fraction of
@@ -221,8 +221,8 @@ struct Runner<'a> {
     events: Vec<Event>,
     track: Track,
     samples: Vec<Sample>,
-    /// The first thing that went wrong: step, time, mode.
-    first: Option<(usize, f64, Failure)>,
+    /// The first thing that went wrong.
+    first: Option<Anomaly>,
     steps: usize,
     sweeps: usize,
     depth: f64,
@@ -247,7 +247,12 @@ impl Runner<'_> {
 
     fn wrong(&mut self, step: usize, t: f64, f: Failure, what: String) {
         if self.first.is_none() {
-            self.first = Some((step, t, f));
+            self.first = Some(Anomaly {
+                step,
+                t,
+                failure: f,
+                what: what.clone(),
+            });
         }
         self.ev(t, what);
     }
@@ -404,24 +409,6 @@ pub fn run(
                 let f0 = fence_pose(&pivot, a);
                 let f1 = fence_pose(&pivot, angle_at(t + dt));
                 let rep: StepReport = world.step(dt, &f0, &f1);
-                if std::env::var_os("ONEJOC_PHYS_TRACE").is_some() {
-                    let q = rel(&pivot, angle_at(t + dt), &world.state);
-                    eprintln!(
-                        "t {t:.4} dt {dt:.5} boost {} a {:.4} u {:.3} w {:.3} th {:.3} v {:?} w {:.5} depth {:.4} touch {} stop {:?} sweeps {} n {}",
-                        stepper.boost,
-                        angle_at(t + dt),
-                        q.u,
-                        q.w,
-                        deg(q.theta),
-                        world.state.v,
-                        world.state.w,
-                        rep.depth,
-                        rep.touching,
-                        rep.stop,
-                        rep.sweeps,
-                        rep.contacts
-                    );
-                }
                 t += dt;
                 r.steps += 1;
                 r.sweeps += rep.sweeps;
@@ -469,12 +456,6 @@ pub fn run(
                 }
             }
             t = t1;
-        }
-        if std::env::var_os("ONEJOC_PHYS_DEBUG").is_some() {
-            eprintln!(
-                "step {k} {kind:?}: steps so far {} sweeps {} depth {:.4} t {t:.2}",
-                r.steps, r.sweeps, r.depth
-            );
         }
         if r.record && !r.samples.is_empty() {
             let samples = std::mem::take(&mut r.samples);
@@ -632,13 +613,18 @@ pub fn run(
     let failure = if ok {
         None
     } else {
-        Some(r.first.map_or(Failure::WrongOrientation, |f| f.2))
+        Some(
+            r.first
+                .as_ref()
+                .map_or(Failure::WrongOrientation, |f| f.failure),
+        )
     };
     let failed_step = failure.map(|f| {
         let (step, at) = r
             .first
+            .as_ref()
             .map_or((prog.fence.steps.len().saturating_sub(1), t), |x| {
-                (x.0, x.1)
+                (x.step, x.t)
             });
         r.track.failed = Some((step, at, f));
         step
@@ -652,7 +638,7 @@ pub fn run(
             time: t,
             failed_step,
             unguaranteed: false,
-            anomaly: r.first.map(|(k, _, f)| (k, f)),
+            anomaly: r.first,
             events: r.events,
             track: record.then_some(r.track),
         },
@@ -814,30 +800,6 @@ pub fn push_once(
         );
         t += dt;
         steps += 1;
-        if std::env::var_os("ONEJOC_PUSH_TRACE").is_some() {
-            let f = fence_pose(&pivot, a);
-            let cs: Vec<String> = world
-                .last_contacts()
-                .iter()
-                .map(|(p, n, j, sd)| {
-                    let q = f.inverse_transform_point(*p);
-                    let nn = f.inverse_transform_vector(*n);
-                    format!(
-                        "[{sd:?} ({:.2},{:.2}) n({:.2},{:.2}) j {:.4}]",
-                        q.x, q.y, nn.x, nn.y, j
-                    )
-                })
-                .collect();
-            let q = rel(&pivot, angle_at(t), &world.state);
-            eprintln!(
-                "t {t:.3} a {:.2} u {:.3} w {:.4} th {:.3} {}",
-                deg(a),
-                q.u,
-                q.w,
-                deg(q.theta),
-                cs.join(" ")
-            );
-        }
         let now = rel(&pivot, angle_at(t), &world.state);
         if t >= settle - 1e-12 {
             let s0 = *at_start.get_or_insert(now);

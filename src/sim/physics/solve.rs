@@ -162,13 +162,10 @@ impl Problem<'_> {
         };
         let mut from: Option<(Vector3<f64>, Vec<usize>)> = None;
         let mut last = vec![0.0; n];
-        for round in 0..rounds {
+        for _ in 0..rounds {
             let fw: Vec<f64> = normal.iter().map(|x| self.mu_f * x.max(0.0)).collect();
             let (vv, ll, it, work) = self.inner(&fw, from.take());
             from = Some((vv, work));
-            if std::env::var_os("ONEJOC_SOLVE_TRACE").is_some() {
-                eprintln!("  round {round}: {it} newton");
-            }
             iterations += it;
             v = vv;
             lam = ll;
@@ -203,9 +200,6 @@ impl Problem<'_> {
                 -self.mu_f * ln.max(0.0) * s / (s * s + e2).sqrt()
             })
             .collect();
-        if std::env::var_os("ONEJOC_SOLVE_TRACE").is_some() {
-            eprintln!("solve: rows {n} iterations {iterations}");
-        }
         Solution {
             v,
             normal: lam,

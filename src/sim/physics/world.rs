@@ -229,15 +229,6 @@ impl<'a> World<'a> {
         }
     }
 
-    /// The last step's contacts: world point, normal (fence to part),
-    /// normal impulse, side.
-    pub fn last_contacts(&self) -> Vec<(Vector, Vector, f64, Side)> {
-        self.contacts
-            .iter()
-            .map(|c| (self.state.c + c.r, c.n, c.jn, c.side))
-            .collect()
-    }
-
     /// The fence's shape.
     pub fn fence(&self) -> &FenceShape {
         &self.fence

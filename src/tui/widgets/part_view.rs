@@ -9,7 +9,7 @@ use ratatui::widgets::Block;
 use ratatui::widgets::canvas::{Canvas, Line, Points};
 
 use crate::tui::app::App;
-use crate::tui::scene::Scene;
+use crate::tui::scene::{PoseKind, Scene};
 use crate::tui::theme::{Theme, label};
 
 /// Draw the part view.
@@ -104,9 +104,11 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
             let outline = &app.part.outline;
             let hull = &app.pf.hull;
             for (k, pose) in scene.poses.iter().enumerate() {
-                // With a run followed, the others are dimmed.
-                let color = match app.selected {
-                    Some(r) if r != pose.run => theme.dim(),
+                // With a run followed, the others are dimmed; a physics
+                // trial's prediction is dimmed under it.
+                let color = match (pose.kind, app.selected) {
+                    (PoseKind::Predicted, _) => theme.dim(),
+                    (PoseKind::Run, Some(r)) if r != pose.run => theme.dim(),
                     _ => theme.class(pose.class),
                 };
                 // Poses on top of each other (at a stop): fan the labels out.
@@ -152,8 +154,18 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
                 let mark = if pose.failed.is_some() { "✗" } else { "+" };
                 ctx.print(c.x, c.y, TextLine::styled(mark, color));
                 let lx = c.x + 0.12 * r + 0.3 * r * (twins % 8) as f64;
-                let ly = c.y + 0.35 * r + 0.3 * r * (twins / 8) as f64;
-                ctx.print(lx, ly, TextLine::styled(label(pose.class), color));
+                // A trial's prediction is labelled below its center, the
+                // trial above (they are often on top of each other).
+                let ly = match pose.kind {
+                    PoseKind::Predicted => c.y - 0.45 * r,
+                    _ => c.y + 0.35 * r + 0.3 * r * (twins / 8) as f64,
+                };
+                let text = match pose.kind {
+                    PoseKind::Run => label(pose.class),
+                    PoseKind::Predicted => "plan".to_string(),
+                    PoseKind::Physical => format!("{} physics", label(pose.class)),
+                };
+                ctx.print(lx, ly, TextLine::styled(text, color));
             }
         });
     f.render_widget(canvas, area);

@@ -99,6 +99,41 @@ fn rows(app: &App, theme: Theme, width: usize) -> Vec<Row> {
         };
         return vec![row(text.into(), Style::default(), None)];
     };
+    if let Some(t) = &app.trial {
+        let p = &app.physics;
+        let head = format!(
+            "physics trial, seed {} (fence μ {}, belt μ {}, {} pressure)",
+            t.seed,
+            p.fence_friction,
+            p.belt_friction,
+            p.pressure.name()
+        );
+        v.push(row(head, theme.focus(), None));
+        let (text, style) = match (&t.shown, &t.error) {
+            (_, Some(e)) => (format!("error: {e}"), theme.error()),
+            (None, None) => ("simulating…".to_string(), Style::default()),
+            (Some(st), None) => match &st.differs {
+                Some(d) => (
+                    format!(
+                        "≠ step {}: {} (dimmed: the plan's prediction)",
+                        d.step + 1,
+                        d.what
+                    ),
+                    theme.error(),
+                ),
+                None => (
+                    format!(
+                        "follows the plan's prediction (dimmed) to the end{}",
+                        st.physical
+                            .final_deg
+                            .map_or(String::new(), |f| format!(": {f:.1}°"))
+                    ),
+                    theme.ok(),
+                ),
+            },
+        };
+        v.push(row(text, style, None));
+    }
     let possible = app.possible();
     let followed = app
         .selected

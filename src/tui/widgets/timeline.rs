@@ -30,6 +30,8 @@ pub enum Mark {
     Warn,
     /// The saved plan breaks here.
     Break,
+    /// The physics trial on screen parts from the plan's prediction here.
+    Differs,
 }
 
 /// The mark of step `i`.
@@ -42,6 +44,14 @@ pub fn mark_of(app: &App, i: usize) -> Mark {
     };
     if shown.break_step() == Some(i) {
         return Mark::Break;
+    }
+    if app
+        .trial
+        .as_ref()
+        .and_then(|t| t.shown.as_ref()?.differs.as_ref())
+        .is_some_and(|d| d.step == i)
+    {
+        return Mark::Differs;
     }
     let trace = &shown.trace;
     let stage = st.stage.and_then(|k| trace.stages.get(k));
@@ -138,7 +148,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
     let first = first_visible(app.step, steps.len(), rows);
     let mut lines: Vec<Line> = Vec::new();
     let width = area.width.saturating_sub(2) as usize;
-    let program = app.shown.as_ref().map(|s| &s.program);
+    let program = app.shown.as_ref().map(|s| s.program());
     let time_of = |i: usize| {
         program
             .and_then(|p| p.steps.get(i))
@@ -161,6 +171,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
         let cursor = if i == app.step { "▶" } else { " " };
         let m = match mark {
             Mark::Break => "✗",
+            Mark::Differs => "≠",
             Mark::Warn => "!",
             Mark::None => " ",
         };
@@ -176,7 +187,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
         };
         let span = if i == app.step {
             Span::styled(line, theme.highlight())
-        } else if mark == Mark::Break {
+        } else if matches!(mark, Mark::Break | Mark::Differs) {
             Span::styled(line, theme.error())
         } else if mark == Mark::Warn {
             Span::styled(line, theme.warn())
