@@ -361,6 +361,11 @@ pub struct PlanArgs {
     /// nominal one (default: the part file's center_uncertainty, else 0).
     #[arg(long, value_name = "R", allow_hyphen_values = true)]
     pub center_radius: Option<f64>,
+    /// Plan on orientations alone: take pushes whose release the fence
+    /// cannot make (the part lands off the fence, is met by the returning
+    /// fence, or ends under it). `check` still reports them.
+    #[arg(long)]
+    pub ignore_reach: bool,
 }
 
 impl PlanArgs {
@@ -390,6 +395,7 @@ impl PlanArgs {
             max_states: self.max_states.max(1),
             machine: self.machine_over(&onejoc::machine::Machine::default()),
             center_radius: self.center_radius.unwrap_or(0.0),
+            fence_reach: !self.ignore_reach,
         }
     }
 

@@ -16,7 +16,7 @@ use onejoc::part::{Part, load_part};
 use onejoc::plan::check::{CheckStatus, check_plan};
 use onejoc::plan::file::{PlanFile, load_plan, relative_path, sha256_hex};
 use onejoc::plan::program::FenceProgram;
-use onejoc::plan::replay::{Commands, Trace, replay, replay_file};
+use onejoc::plan::replay::{Trace, replay_file};
 use onejoc::plan::report::PlanFigures;
 use onejoc::plan::{Plan, PlanOptions, PlanOutcome, backchain};
 use onejoc::sim::Program;
@@ -103,7 +103,19 @@ fn run_planner(
 ) -> Result<PlanOutcome, Failure> {
     opts.validate().map_err(|e| msg(e.to_string()))?;
     let backchain = || match backchain::plan_backchain(pf, opts) {
-        Ok(p) => PlanOutcome::Plan(p),
+        Ok(p) if !opts.fence_reach || onejoc::plan::reach::plan_ok(pf, &p, opts) => {
+            PlanOutcome::Plan(p)
+        }
+        Ok(p) => PlanOutcome::NotOrientable {
+            reason: format!(
+                "backchaining plans on orientations alone, and this machine cannot execute its {} ({}); plan with --planner auto or bfs (they respect the fence's reach), or --ignore-reach",
+                onejoc::plan::stages_word(p.stages.len()),
+                onejoc::plan::replay::replay_plan(pf, &p)
+                    .verdict
+                    .broken()
+                    .map_or_else(String::new, ToString::to_string)
+            ),
+        },
         Err(_) => PlanOutcome::NotOrientable {
             reason: onejoc::plan::explain_failure(pf, opts),
         },
@@ -144,7 +156,7 @@ fn part_and_plan(
 
 /// A fresh plan replayed (the trace every view reads).
 fn trace_of(pf: &PushFunction, p: &Plan) -> Trace {
-    replay(pf, &Commands::of_plan(p), p.options.push_range_deg, None)
+    onejoc::plan::replay::replay_plan(pf, p)
 }
 
 /// What `onejoc simulate` was asked.
@@ -359,10 +371,14 @@ fn export_cmd(
     }
     let (saved, part, pf, digest) = part_and_plan(part_arg, plan_arg, "export")?;
     let (trace, machine) = match &saved {
-        Some(f) => (
-            Some(replay_file(&pf, f, &part.name, &digest)),
-            args.over_saved(&f.options).machine,
-        ),
+        Some(f) => {
+            let machine = args.over_saved(&f.options).machine;
+            let fence = onejoc::plan::reach::Fence::new(&machine, machine.fence_len(&part));
+            (
+                Some(replay_file(&pf, f, &part.name, &digest, Some(&fence))),
+                machine,
+            )
+        }
         None => {
             let opts = args.options_for(&part);
             let t = match run_planner(&pf, &opts, args.planner)? {
@@ -472,6 +488,9 @@ fn plan_cmd(
         figures.as_ref(),
         stability.as_ref(),
     );
+    rep.reach = trace
+        .as_ref()
+        .and_then(|t| onejoc::plan::reach::ReachOut::of(t, &pf));
     if let Some(k) = extra {
         rep.tradeoff = onejoc::plan::robust::tradeoff(&pf, &opts, k).map(|rows| {
             rows.into_iter()

@@ -22,12 +22,7 @@ fn every_part_exports_well_formed_pictures() {
             _ => None,
         };
         let trace = plan.as_ref().map(|p| {
-            onejoc::plan::replay::replay(
-                &pf,
-                &onejoc::plan::replay::Commands::of_plan(p),
-                p.options.push_range_deg,
-                None,
-            )
+            onejoc::plan::replay::replay_plan(&pf, p)
         });
         let m = onejoc::machine::Machine::default();
         let limiting = trace.as_ref().and_then(|t| {
@@ -153,12 +148,7 @@ fn the_stable_push_picture_shows_the_limiting_push() {
         panic!()
     };
     let m = &p.options.machine;
-    let trace = onejoc::plan::replay::replay(
-        &pf,
-        &onejoc::plan::replay::Commands::of_plan(&p),
-        p.options.push_range_deg,
-        None,
-    );
+    let trace = onejoc::plan::replay::replay_plan(&pf, &p);
     let stages = onejoc::stability::PushStage::of_trace(&pf, &trace);
     // The plan's top belt speed from the full analysis.
     let st = onejoc::stability::analyze(&part, &pf, &stages, m);
@@ -198,12 +188,7 @@ fn the_stable_push_picture_shows_the_limiting_push() {
     else {
         panic!()
     };
-    let strace = onejoc::plan::replay::replay(
-        &spf,
-        &onejoc::plan::replay::Commands::of_plan(&sp),
-        sp.options.push_range_deg,
-        None,
-    );
+    let strace = onejoc::plan::replay::replay_plan(&spf, &sp);
     let stages = onejoc::stability::PushStage::of_trace(&spf, &strace);
     assert!(stages.is_empty());
     assert!(

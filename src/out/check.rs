@@ -71,6 +71,10 @@ pub fn check_text(
             "tolerances: push {push}; center of friction within {c:.3} {units} (pushes alone: {cp:.3})\n"
         ));
     }
+    if let Some(r) = &rep.reach {
+        s.push_str(&r.line(units));
+        s.push('\n');
+    }
     if let Some(st) = stability {
         let bad = unstable_stages(st);
         let top = speed_band(st.least_belt_speed, st.top_belt_speed, units);

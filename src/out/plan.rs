@@ -118,6 +118,9 @@ pub struct PlanOut {
     /// belt speed, the shortest fence.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stable_push: Option<crate::stability::PlanStability>,
+    /// Where the plan's landings come closest to a fence end.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reach: Option<crate::plan::reach::ReachOut>,
 }
 
 /// One row of the length / robustness trade-off.
@@ -168,6 +171,7 @@ pub fn plan_report(
         center_tolerance_pushes: None,
         tradeoff: None,
         stable_push: None,
+        reach: None,
     };
     match outcome {
         PlanOutcome::NotOrientable { reason } | PlanOutcome::SearchLimit { reason, .. } => {
@@ -411,6 +415,9 @@ pub fn plan_text(p: &PlanOut) -> String {
             "tolerances: push {push_tol}; center of friction within {ct:.3} {} of nominal (pushes alone: {cp:.3}; proven for the whole disk)",
             p.units
         );
+        if let Some(r) = &p.reach {
+            let _ = writeln!(s, "{}", r.line(&p.units));
+        }
         if ct < cp {
             let _ = writeln!(
                 s,

@@ -105,7 +105,31 @@ fn found(pf: &PushFunction, opts: &PlanOptions, nodes: &[Node], i: usize) -> Bfs
 /// ranges are at least as wide (fewer cut points). Among one state's new
 /// successors the widest range (then the smaller |push|) is kept and tried
 /// first.
+///
+/// With the fence's reach (`opts.fence_reach`) dominance is not exact (a
+/// smaller set's wider range has another midpoint, whose releases may not
+/// be clear), so the search first runs on orientations alone and keeps its
+/// plan when the fence can execute it (it is then a shortest one that
+/// can); otherwise it searches again with the reach and without dominance.
 pub fn plan_bfs(pf: &PushFunction, opts: &PlanOptions) -> BfsResult {
+    if !opts.fence_reach {
+        return bfs_with(pf, opts, true);
+    }
+    let free = PlanOptions {
+        fence_reach: false,
+        ..opts.clone()
+    };
+    match bfs_with(pf, &free, true) {
+        BfsResult::Found(mut p) if super::reach::plan_ok(pf, &p, opts) => {
+            p.options = opts.clone();
+            BfsResult::Found(p)
+        }
+        BfsResult::Found(_) => bfs_with(pf, opts, false),
+        other => other,
+    }
+}
+
+fn bfs_with(pf: &PushFunction, opts: &PlanOptions, prune: bool) -> BfsResult {
     let q = pf.classes();
     if q == 1 {
         return assemble(pf, &[], opts, Planner::Bfs)
@@ -140,7 +164,7 @@ pub fn plan_bfs(pf: &PushFunction, opts: &PlanOptions) -> BfsResult {
         state.extend(nodes[head].set.iter());
         batch.clear();
         sweeper.visit(&state, |r, alpha, next| {
-            if seen.contains_key(next) || by_size.dominated(next, &nodes) {
+            if seen.contains_key(next) || (prune && by_size.dominated(next, &nodes)) {
                 return;
             }
             let w = r.1 - r.0;
@@ -162,7 +186,7 @@ pub fn plan_bfs(pf: &PushFunction, opts: &PlanOptions) -> BfsResult {
                 .then(x.1.total_cmp(&y.1))
         });
         for (_, _, alpha, next) in batch.drain(..) {
-            if by_size.dominated(&next, &nodes) {
+            if prune && by_size.dominated(&next, &nodes) {
                 continue;
             }
             let single = next.len() == 1;

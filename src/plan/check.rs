@@ -40,6 +40,10 @@ impl CheckStatus {
 /// The result of checking a plan.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct CheckReport {
+    /// Where the plan's landings come closest to a fence end, on the saved
+    /// machine.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reach: Option<super::reach::ReachOut>,
     /// Valid or not, and where it breaks.
     #[serde(flatten)]
     pub status: CheckStatus,
@@ -69,7 +73,9 @@ pub fn check_plan(
     part_name: &str,
     part_sha256: &str,
 ) -> (CheckReport, Trace) {
-    let trace = replay_file(pf, plan, part_name, part_sha256);
+    // The landings on the saved machine's fence.
+    let fence = super::reach::Fence::of(&plan.options.machine, pf);
+    let trace = replay_file(pf, plan, part_name, part_sha256, Some(&fence));
     let (mut push_tol, mut center_tol) = (None, None);
     if let Some(p) = trace.plan(&plan.options, plan.planner) {
         let pt = super::tolerance::push_tolerance(&p);
@@ -89,6 +95,7 @@ pub fn check_plan(
         states_deg: trace.states_deg(pf),
         push_tolerance_deg: push_tol,
         center_tolerance: center_tol,
+        reach: super::reach::ReachOut::of(&trace, pf),
     };
     (report, trace)
 }

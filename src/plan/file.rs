@@ -36,6 +36,10 @@ pub struct PlanFile {
     /// The final tilt and orientation.
     #[serde(rename = "final")]
     pub fin: FinalFile,
+    /// The least distance from the part to a fence end at any landing on
+    /// the saved machine, mm (`check` recomputes it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reach_margin_mm: Option<f64>,
 }
 
 /// One saved stage.
@@ -115,6 +119,9 @@ impl PlanFile {
                 tilt: plan.final_tilt,
                 tilt_deg: round_deg(deg(plan.final_tilt_angle)),
             },
+            reach_margin_mm: super::replay::replay_plan(pf, plan)
+                .reach_margin()
+                .map(|m| (m.margin_mm * 1e6).round() / 1e6),
         }
     }
 

@@ -12,6 +12,7 @@ pub mod control;
 pub mod file;
 pub mod options;
 pub mod program;
+pub mod reach;
 pub mod replay;
 pub mod report;
 pub mod robust;

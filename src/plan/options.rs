@@ -75,6 +75,15 @@ pub struct PlanOptions {
     /// of the nominal one (part units; 0: the nominal center only).
     #[serde(default)]
     pub center_radius: f64,
+    /// Only pushes the machine can release and catch again on its fence
+    /// (DOMAIN.md's rule plus the fence's reach, `plan::reach`); `false`
+    /// plans on orientations alone.
+    #[serde(default = "yes")]
+    pub fence_reach: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 fn default_max_states() -> usize {
@@ -90,6 +99,7 @@ impl Default for PlanOptions {
             max_states: DEFAULT_MAX_STATES,
             machine: crate::machine::Machine::default(),
             center_radius: 0.0,
+            fence_reach: true,
         }
     }
 }

@@ -28,7 +28,7 @@ use crate::angle::{deg, rad};
 use crate::machine::Machine;
 use crate::mechanics::PushFunction;
 use crate::mechanics::catch::catch_bound;
-use crate::mechanics::tilt::{Stop, TiltDir, center_offset_from_stop, slide_time};
+use crate::mechanics::tilt::{Stop, TiltDir, slide_time};
 use crate::part::Part;
 
 /// Most samples a fence profile may have (`plan --trajectory`): beyond it
@@ -178,12 +178,7 @@ pub struct Release {
 /// Where the center of a part resting on stable edge `j` against `stop`
 /// sits along the fence (from its middle).
 pub fn at_stop(part: &Part, pf: &PushFunction, m: &Machine, j: usize, stop: Stop) -> f64 {
-    let l = m.fence_len(part);
-    let off = center_offset_from_stop(pf, pf.stable[j].edge, stop);
-    match stop {
-        Stop::Right => l / 2.0 - off,
-        Stop::Left => -l / 2.0 + off,
-    }
+    super::reach::Fence::new(m, m.fence_len(part)).at_stop(pf, j, stop)
 }
 
 /// The release after pushing `alpha` from stable edge `j` with the part's

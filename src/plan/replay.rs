@@ -10,6 +10,11 @@
 //! stage that breaks and why ([`Verdict`]). `check`, `simulate --plan`,
 //! `render --plan`, `export` and the dashboard all read it.
 //!
+//! Given the machine's fence, the replay also follows each release to its
+//! landing ([`super::reach`]): where the part lands along the fence, how
+//! close it comes to a fence end, and the first landing the machine cannot
+//! make breaks the plan like any other fault.
+//!
 //! The replay continues past a break, so every view can show the whole
 //! plan: a tilt above an edge's limit is replayed as if the edge held (the
 //! model cannot say how the part pivots), and an orientation pushed exactly
@@ -26,7 +31,7 @@
 //! let pf = PushFunction::from_part(&part).unwrap();
 //! let opts = PlanOptions::default();
 //! let PlanOutcome::Plan(p) = plan_auto(&pf, &opts) else { panic!() };
-//! let trace = replay(&pf, &Commands::of_plan(&p), opts.push_range_deg, None);
+//! let trace = replay(&pf, &Commands::of_plan(&p), opts.push_range_deg, None, None);
 //! assert_eq!(trace.verdict, Verdict::Valid);
 //! assert_eq!(trace.final_set.len(), 1);
 //! ```
@@ -36,6 +41,7 @@ use std::fmt;
 use serde::Serialize;
 
 use super::file::PlanFile;
+use super::reach::{self, Fence, Miss, ReachLanding, ReachMargin};
 use super::program::{Step, StepKind};
 use super::{
     NARROW_RANGE_DEG, Plan, PlanOptions, Planner, Stage, Warning, edge_warnings, members,
@@ -221,6 +227,10 @@ pub struct StageTrace {
     pub warnings: Vec<Warning>,
     /// What the saved plan expected after the stage (degrees).
     pub expected_after: Option<Vec<f64>>,
+    /// Per possible stable edge before the stage (every member of
+    /// `before`): its release and landing on the fence (empty without a
+    /// fence).
+    pub landings: Vec<(usize, ReachLanding)>,
 }
 
 /// Where a plan breaks.
@@ -297,6 +307,16 @@ pub enum BreakReason {
         /// Degrees.
         limit_deg: f64,
     },
+    /// A release the machine cannot make: the part lands off the fence, is
+    /// met by the returning fence, or ends under it.
+    Reach {
+        /// The orientation it is released from, degrees.
+        orientation_deg: f64,
+        /// Degrees.
+        push_deg: f64,
+        /// What goes wrong.
+        miss: Miss,
+    },
 }
 
 fn fmt_set(v: &[f64]) -> String {
@@ -352,6 +372,14 @@ impl fmt::Display for BreakReason {
             } => write!(
                 f,
                 "the final tilt of {tilt_deg}° exceeds the tilt limit {limit_deg:.3}°"
+            ),
+            BreakReason::Reach {
+                orientation_deg,
+                push_deg,
+                miss,
+            } => write!(
+                f,
+                "released after the push of {push_deg}° from {orientation_deg:.3}°, the part {miss} (a longer fence, a rolling pivot or a smaller push would help)"
             ),
         }
     }
@@ -444,16 +472,20 @@ pub struct Trace {
     pub deviations: Vec<String>,
     /// For a saved plan: how it relates to this part.
     pub provenance: Option<Provenance>,
+    /// The fence the landings were followed on (`None`: orientations only).
+    pub fence: Option<Fence>,
 }
 
 /// Replay `commands` on `pf` from every stable orientation. `push_range`
 /// (degrees) is the plan's allowed push range; `expected` what a saved
-/// plan said would happen.
+/// plan said would happen; `fence` the machine's fence, on which every
+/// release is followed to its landing.
 pub fn replay(
     pf: &PushFunction,
     commands: &Commands,
     push_range_deg: [f64; 2],
     expected: Option<&Expected>,
+    fence: Option<&Fence>,
 ) -> Trace {
     let initial: Vec<usize> = (0..pf.classes()).collect();
     let allowed = (rad(push_range_deg[0]), rad(push_range_deg[1]));
@@ -564,6 +596,25 @@ pub fn replay(
         }
         after.sort_unstable();
         after.dedup();
+        // Each release to its landing, on the machine's fence.
+        let landings: Vec<(usize, ReachLanding)> = fence.map_or_else(Vec::new, |f| {
+            all.iter()
+                .map(|&j| (j, landing_on(pf, f, j, stop, cmd.push)))
+                .collect()
+        });
+        if let Some(&(j, l)) = landings.iter().find(|(_, l)| l.miss.is_some()) {
+            note(
+                Break {
+                    at: BreakAt::Stage(k),
+                    reason: BreakReason::Reach {
+                        orientation_deg: out_deg(pf.stable[j].angle),
+                        push_deg,
+                        miss: l.miss.unwrap_or(Miss::Under),
+                    },
+                },
+                &mut first,
+            );
+        }
         let range = range_containing(pf, &state, cmd.push, allowed);
         let (margin, mut warnings) = edge_warnings(pf, &all, cmd.tilt_angle);
         let width = range.1 - range.0;
@@ -603,6 +654,7 @@ pub fn replay(
             margin,
             warnings,
             expected_after,
+            landings,
         });
         state = after;
     }
@@ -669,7 +721,26 @@ pub fn replay(
         verdict: first.map_or(Verdict::Valid, Verdict::Breaks),
         deviations,
         provenance: None,
+        fence: fence.copied(),
     }
+}
+
+/// A fresh plan replayed on `pf` with its own options and its machine's
+/// fence (the trace every view of a new plan reads).
+pub fn replay_plan(pf: &PushFunction, p: &Plan) -> Trace {
+    let fence = Fence::of(&p.options.machine, pf);
+    replay(
+        pf,
+        &Commands::of_plan(p),
+        p.options.push_range_deg,
+        None,
+        Some(&fence),
+    )
+}
+
+/// The landing of stable edge `j` released after push `alpha` from `stop`.
+fn landing_on(pf: &PushFunction, fence: &Fence, j: usize, stop: Stop, alpha: f64) -> ReachLanding {
+    reach::landing(pf, fence, j, fence.at_stop(pf, j, stop), alpha)
 }
 
 /// Replay a saved plan on a part named `part_name` whose file hashes to
@@ -679,14 +750,25 @@ pub fn replay_file(
     file: &PlanFile,
     part_name: &str,
     part_sha256: &str,
+    fence: Option<&Fence>,
 ) -> Trace {
     let mut t = replay(
         pf,
         &Commands::of_file(file),
         file.options.push_range_deg,
         Some(&Expected::of_file(file)),
+        fence,
     );
     t.provenance = Some(Provenance::of(file, part_name, part_sha256));
+    if let (Some(saved), Some(now)) = (file.reach_margin_mm, t.reach_margin())
+        && (saved - now.margin_mm).abs() > 1e-3
+    {
+        t.deviations.push(format!(
+            "the saved plan's closest landing was {saved:.3} mm from a fence end, now {:.3} mm (stage {})",
+            now.margin_mm,
+            now.stage + 1
+        ));
+    }
     t
 }
 
@@ -775,6 +857,13 @@ impl Trace {
             .map_or_else(Vec::new, Provenance::notes);
         v.extend(self.deviations.iter().cloned());
         v
+    }
+
+    /// Where the plan's landings come closest to a fence end.
+    pub fn reach_margin(&self) -> Option<ReachMargin> {
+        let v: Vec<Vec<(usize, ReachLanding)>> =
+            self.stages.iter().map(|s| s.landings.clone()).collect();
+        reach::least_margin(&v)
     }
 
     /// The possible orientations after each stage, degrees.

@@ -87,13 +87,18 @@ pub fn range_containing(
 }
 
 /// The valid ranges of a state under the options, with their representative
-/// push (the midpoint), widest first (ties: smaller |push| first).
+/// push (the midpoint), widest first (ties: smaller |push| first). With
+/// `opts.fence_reach`, only pushes whose every release the fence can make.
 pub fn actions(pf: &PushFunction, state: &[usize], opts: &PlanOptions) -> Vec<((f64, f64), f64)> {
     let min_w = rad(opts.min_range_deg);
+    let reach = opts
+        .fence_reach
+        .then(|| super::reach::ReachRule::new(pf, super::reach::Fence::of(&opts.machine, pf)));
     let mut v: Vec<((f64, f64), f64)> = equivalence_ranges(pf, state, allowed_range(opts))
         .into_iter()
         .filter(|(a, b)| b - a > 0.0 && b - a >= min_w - 1e-12)
         .map(|r| (r, 0.5 * (r.0 + r.1)))
+        .filter(|&(_, a)| reach.as_ref().is_none_or(|rr| rr.ok(state, a)))
         .collect();
     v.sort_by(|x, y| {
         let (wx, wy) = (x.0.1 - x.0.0, y.0.1 - y.0.0);

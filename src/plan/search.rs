@@ -48,8 +48,13 @@ fn plan_auto_inner(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
         return uncertain::plan_for_radius(pf, opts);
     }
     if opts.min_range_deg == 0.0 {
+        // Backchaining knows orientations only: its plan stands when the
+        // fence can execute it, else the search with the reach decides.
         return match backchain::plan_backchain(pf, opts) {
-            Ok(p) => PlanOutcome::Plan(p),
+            Ok(p) if !opts.fence_reach || super::reach::plan_ok(pf, &p, opts) => {
+                PlanOutcome::Plan(p)
+            }
+            Ok(_) => plan_most_robust(pf, opts),
             Err(_) => PlanOutcome::NotOrientable {
                 reason: explain_failure(pf, opts),
             },
@@ -73,6 +78,17 @@ pub fn plan_most_robust(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
 
 /// Why no plan exists under `opts`, and what would work instead.
 pub fn explain_failure(pf: &PushFunction, opts: &PlanOptions) -> String {
+    if opts.fence_reach {
+        let free = PlanOptions {
+            fence_reach: false,
+            ..opts.clone()
+        };
+        if let Some(p) = backchain_or_bfs(pf, &free) {
+            return super::reach::explain(pf, opts, p.stages.len(), |o| {
+                backchain_or_bfs(pf, o).map(|p| p.stages.len())
+            });
+        }
+    }
     let what = format!(
         "no plan with pushes in {} and {}° minimum range",
         opts.range_text(),
@@ -100,6 +116,24 @@ pub fn explain_failure(pf: &PushFunction, opts: &PlanOptions) -> String {
             return format!("{what}; a {}-stage plan exists {label}", p.stages.len());
         }
     }
+    // Plans that exist on orientations alone but not on this fence.
+    if opts.fence_reach {
+        for (label, alt) in &alternatives {
+            let free = PlanOptions {
+                fence_reach: false,
+                ..alt.clone()
+            };
+            if let Some(p) = backchain_or_bfs(pf, &free) {
+                let how = super::reach::explain(pf, alt, p.stages.len(), |o| {
+                    backchain_or_bfs(pf, o).map(|p| p.stages.len())
+                });
+                return format!(
+                    "{what}; a {}-stage plan exists {label} on orientations alone, but {how}",
+                    p.stages.len()
+                );
+            }
+        }
+    }
     if opts.push_range_deg != [-180.0, 180.0] || opts.min_range_deg > 0.0 {
         let both = PlanOptions {
             push_range_deg: [-180.0, 180.0],
@@ -120,9 +154,14 @@ pub fn explain_failure(pf: &PushFunction, opts: &PlanOptions) -> String {
     what
 }
 
+/// A plan under `opts` if one exists (backchaining for minimum range 0
+/// when its plan respects the options' reach, else the search).
 fn backchain_or_bfs(pf: &PushFunction, opts: &PlanOptions) -> Option<Plan> {
-    if opts.min_range_deg == 0.0 {
-        return backchain::plan_backchain(pf, opts).ok();
+    if opts.min_range_deg == 0.0
+        && let Ok(p) = backchain::plan_backchain(pf, opts)
+        && (!opts.fence_reach || super::reach::plan_ok(pf, &p, opts))
+    {
+        return Some(p);
     }
     match bfs::plan_bfs(pf, opts) {
         bfs::BfsResult::Found(p) => Some(*p),

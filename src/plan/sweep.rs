@@ -1,6 +1,7 @@
 //! The breadth-first search's inner loop: every valid action of a state
 //! with the set it leads to, in one sweep over the push range.
 
+use super::reach::{Fence, ReachRule};
 use super::{ClassSet, PlanOptions, allowed_range};
 use crate::angle::{self, ANGLE_TOL, rad};
 use crate::mechanics::PushFunction;
@@ -30,6 +31,9 @@ pub struct Sweeper<'a> {
     min_w: f64,
     /// For each class, its cut points inside the allowed range, sorted.
     cuts: Vec<Vec<f64>>,
+    /// The fence's reach, when the plan must respect it: actions whose
+    /// release some possible orientation cannot make are not visited.
+    reach: Option<ReachRule<'a>>,
 }
 
 impl<'a> Sweeper<'a> {
@@ -55,7 +59,15 @@ impl<'a> Sweeper<'a> {
             hi,
             min_w: rad(opts.min_range_deg),
             cuts,
+            reach: opts
+                .fence_reach
+                .then(|| ReachRule::new(pf, Fence::of(&opts.machine, pf))),
         }
+    }
+
+    /// Whether actions are filtered by the fence's reach.
+    pub fn respects_reach(&self) -> bool {
+        self.reach.is_some()
     }
 
     /// The valid actions of `state` (class indices) with their ranges and
@@ -124,10 +136,14 @@ impl<'a> Sweeper<'a> {
             count[c] += 1;
             set.insert(c);
         }
+        let reach = self.reach.as_ref();
         let mut record = |k: usize, set: &ClassSet| {
             if valid(k) {
                 let r = (bounds[k], bounds[k + 1]);
-                f(r, 0.5 * (r.0 + r.1), set);
+                let alpha = 0.5 * (r.0 + r.1);
+                if reach.is_none_or(|rr| rr.ok(state, alpha)) {
+                    f(r, alpha, set);
+                }
             }
         };
         let mv = |i: u32, up: bool, img: &mut [usize], count: &mut [u32], set: &mut ClassSet| {

@@ -241,7 +241,5 @@ pub struct Start {
 
 /// Where the part's center may start along the fence: `[lo, hi]`.
 pub fn start_range(part: &Part, m: &Machine) -> (f64, f64) {
-    let l = m.fence_len(part);
-    let r = part.max_radius();
-    (-l / 2.0 + r, l / 2.0 - r)
+    crate::plan::reach::Fence::new(m, m.fence_len(part)).start_range(part.max_radius())
 }

@@ -10,6 +10,7 @@ use crate::mechanics::tilt::TiltDir;
 use crate::part::Part;
 use crate::plan::file::PlanFile;
 use crate::plan::program::{FenceProgram, StepTime};
+use crate::plan::reach::Fence;
 use crate::plan::replay::{Commands, Trace, replay, replay_file};
 use crate::plan::{Plan, members};
 
@@ -107,6 +108,7 @@ impl Program {
             &Commands::of_plan(plan),
             plan.options.push_range_deg,
             None,
+            Some(&Fence::new(m, m.fence_len(part))),
         );
         Program::of_trace(&trace, pf.stable[plan.final_stable].angle, part, pf, m)
     }
@@ -114,7 +116,7 @@ impl Program {
     /// The program of a saved plan, as the file commands it (its own tilt
     /// angles, even where the part changed), ending where the file says.
     pub fn of_file(part: &Part, pf: &PushFunction, file: &PlanFile, m: &Machine) -> Program {
-        let trace = replay_file(pf, file, &part.name, "");
+        let trace = replay_file(pf, file, &part.name, "", Some(&Fence::new(m, m.fence_len(part))));
         Program::of_trace(&trace, rad(file.fin.orientation_deg), part, pf, m)
     }
 

@@ -3,7 +3,7 @@
 
 use std::f64::consts::PI;
 
-use nalgebra::{Point2, Rotation2};
+use nalgebra::Point2;
 
 use super::program::{Program, PushCheck, StageCmd};
 use super::track::{PartMotion, Track};
@@ -15,6 +15,7 @@ use crate::mechanics::catch::{CatchPath, rho_c};
 use crate::mechanics::tilt::{TiltDir, slide_time, tilt_limit};
 use crate::part::Part;
 use crate::plan::program::{at_stop, release, tilt_phases};
+use crate::plan::reach::{self, Fence, Miss};
 
 /// Where (radians, magnitude) push `alpha` of stage `s` from stable edge
 /// `j` of `pf` leaves `V_stable`, if it does before it ends: from the
@@ -301,13 +302,17 @@ pub fn run(
                 v,
             },
         );
-        // It is caught when its lowest point (the first contact) and its
-        // center are over the fence; an overhanging end is fine.
-        let rot = Rotation2::new(alpha - PI / 2.0 - pf.stable[j].angle);
-        let contact = rel.center + rot * (pf.hull[pf.support_vertex(rel.theta)] - pf.center);
-        if rel.center.x.abs() >= l / 2.0 || contact.x.abs() >= l / 2.0 {
-            r.ev(land, format!("stage {}: landed off the fence end", k + 1));
-            return r.done(Some(Failure::OffTheFence), None, land);
+        // The reach analysis's model of the release (the planner's and
+        // the replay's): clear of the returning fence, over the fence at
+        // 0°, wholly between its ends through the catch.
+        let fence = Fence::new(m, l);
+        if let Some(miss) = reach::landing(pf, &fence, j, x, alpha).miss {
+            let at = match miss {
+                Miss::Met { fence_deg } => t0 + (alpha - rad(fence_deg)).abs() / wp,
+                _ => land,
+            };
+            r.ev(at, format!("stage {}: the part {miss}", k + 1));
+            return r.done(Some(miss.failure()), None, at);
         }
         x = rel.center.x;
         r.ev(

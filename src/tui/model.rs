@@ -12,6 +12,7 @@ use crate::mechanics::tilt::TiltDir;
 use crate::part::Part;
 use crate::plan::file::PlanFile;
 use crate::plan::program::{FenceProgram, Step, StepKind};
+use crate::plan::reach::Fence;
 use crate::plan::replay::{Commands, Trace, replay, replay_file};
 use crate::plan::report::PlanFigures;
 use crate::plan::{self, Plan, PlanOptions, PlanOutcome, Planner};
@@ -123,16 +124,17 @@ impl Shown {
     ) -> Shown {
         match saved {
             Some(file) => {
-                let trace = replay_file(pf, file, &part.name, part_sha256);
-                let plan = trace.plan(&file.options, file.planner);
-                let final_angle = angle::rad(file.fin.orientation_deg);
-                let notes = trace.notes();
                 // The saved plan on the machine asked for (its own, but for
                 // the machine flags given on the command line).
                 let opts = PlanOptions {
                     machine: opts.machine.clone(),
                     ..file.options.clone()
                 };
+                let fence = Fence::new(&opts.machine, opts.machine.fence_len(part));
+                let trace = replay_file(pf, file, &part.name, part_sha256, Some(&fence));
+                let plan = trace.plan(&file.options, file.planner);
+                let final_angle = angle::rad(file.fin.orientation_deg);
+                let notes = trace.notes();
                 Shown::of(
                     part,
                     pf,
@@ -147,7 +149,14 @@ impl Shown {
             }
             None => match plan::plan_auto(pf, opts) {
                 PlanOutcome::Plan(p) => {
-                    let trace = replay(pf, &Commands::of_plan(&p), opts.push_range_deg, None);
+                    let fence = Fence::new(&opts.machine, opts.machine.fence_len(part));
+                    let trace = replay(
+                        pf,
+                        &Commands::of_plan(&p),
+                        opts.push_range_deg,
+                        None,
+                        Some(&fence),
+                    );
                     let final_angle = pf.stable[p.final_stable].angle;
                     let notes = p.notes.clone();
                     Shown::of(
@@ -167,7 +176,7 @@ impl Shown {
                         stages: vec![],
                         final_tilt: (TiltDir::Cw, angle::rad(opts.tilt_cap_deg)),
                     };
-                    let trace = replay(pf, &commands, opts.push_range_deg, None);
+                    let trace = replay(pf, &commands, opts.push_range_deg, None, None);
                     Shown::of(
                         part,
                         pf,

@@ -1,0 +1,593 @@
+//! The fence's reach (issue 21): where the part is along the fence, and
+//! whether the fence can let it go and catch it again.
+//!
+//! The planner reasons about orientations; the machine also needs the part
+//! on the fence. Under the kinematic model the simulator uses:
+//!
+//! - a singulated part arrives with its center anywhere in
+//!   `[-l/2 + r, l/2 - r]` ([`Fence::start_range`]: its whole circumscribed
+//!   circle over the fence), and its initial catch turns it in place;
+//! - every stage's tilt slides it to a stop, so before each push its
+//!   position is known exactly for each orientation it may be in
+//!   ([`Fence::at_stop`]): the interval of positions collapses to a point
+//!   per orientation at the first tilt;
+//! - the push turns it with the fence about the pivot; at the release the
+//!   part drifts straight down the belt (without turning) while the fence
+//!   turns back to 0° at the push speed; then it touches the fence at 0°
+//!   and is caught, turning in place.
+//!
+//! [`landing`] follows one release through that model and says where it
+//! goes wrong ([`Miss`]): the fence, on its way back, meets the part before
+//! it is back at 0° (it would strike the part, or the part would land on a
+//! moving fence: either way the free drift the plan relies on is not what
+//! happens); the part is under the fence when the fence is back at 0° (the
+//! belt carries it away); or some of it lies beyond a fence end (over a
+//! stop) when it lands or while it turns in its catch. The least distance
+//! from the part to a fence end over a plan's landings is its reach margin.
+//! The planner only takes pushes whose every landing is clear
+//! ([`ReachRule`]), the replay breaks a plan at the first that is not, and
+//! the simulator fails a trial with the same function.
+
+use std::cell::RefCell;
+use std::f64::consts::FRAC_PI_2;
+use std::fmt;
+
+use nalgebra::{Point2, Rotation2, Vector2};
+use rustc_hash::FxHashMap;
+use serde::Serialize;
+
+use crate::angle::{self, deg, rad};
+use crate::machine::{Machine, Pivot};
+use crate::mechanics::PushFunction;
+use crate::mechanics::tilt::{Stop, center_offset_from_stop};
+
+/// The fence as the reach analysis needs it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fence {
+    /// How it turns.
+    pub pivot: Pivot,
+    /// Its length, mm; the stops are at its ends, `±length / 2`.
+    pub length: f64,
+    /// Belt speed, mm/s.
+    pub belt_speed: f64,
+    /// Push (and return) speed, rad/s.
+    pub push_speed: f64,
+}
+
+/// The largest distance from the center of friction to the part: the part's
+/// `max_radius` (the farthest point of a polygon is a hull vertex).
+pub fn max_radius(pf: &PushFunction) -> f64 {
+    pf.hull
+        .iter()
+        .map(|p| (p - pf.center).norm())
+        .fold(0.0, f64::max)
+}
+
+impl Fence {
+    /// Machine `m`'s fence of length `length` (mm).
+    pub fn new(m: &Machine, length: f64) -> Fence {
+        Fence {
+            pivot: m.pivot,
+            length,
+            belt_speed: m.belt_speed,
+            push_speed: rad(m.push_speed_deg),
+        }
+    }
+
+    /// Machine `m`'s fence for the part whose push function is `pf` (the
+    /// default length is eight of its radii).
+    pub fn of(m: &Machine, pf: &PushFunction) -> Fence {
+        let l = if m.fence_length > 0.0 {
+            m.fence_length
+        } else {
+            8.0 * max_radius(pf)
+        };
+        Fence::new(m, l)
+    }
+
+    /// Where a part of radius `r` may arrive: its center anywhere in
+    /// `[-l/2 + r, l/2 - r]` along the fence, so that it is wholly over the
+    /// fence in every orientation (the simulator's starts are uniform in it).
+    pub fn start_range(&self, r: f64) -> (f64, f64) {
+        (-self.length / 2.0 + r, self.length / 2.0 - r)
+    }
+
+    /// Where the center of a part resting on stable edge `j` against `stop`
+    /// sits along the fence (from its middle).
+    pub fn at_stop(&self, pf: &PushFunction, j: usize, stop: Stop) -> f64 {
+        let off = center_offset_from_stop(pf, pf.stable[j].edge, stop);
+        match stop {
+            Stop::Right => self.length / 2.0 - off,
+            Stop::Left => -self.length / 2.0 + off,
+        }
+    }
+}
+
+/// How a release goes wrong.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Miss {
+    /// Part of the part is beyond a fence end (over its stop) when it lands
+    /// or while it turns in the catch.
+    OffTheEnd {
+        /// The end.
+        end: Stop,
+        /// How far beyond it, mm.
+        by_mm: f64,
+    },
+    /// The fence, turning back to 0°, meets the part before it is there.
+    Met {
+        /// The fence's angle then, degrees.
+        fence_deg: f64,
+    },
+    /// When the fence is back at 0° the part is under it: the belt carries
+    /// it away.
+    Under,
+}
+
+impl Miss {
+    /// What the simulator calls it.
+    pub fn failure(self) -> crate::sim::Failure {
+        match self {
+            Miss::OffTheEnd { .. } | Miss::Under => crate::sim::Failure::OffTheFence,
+            Miss::Met { .. } => crate::sim::Failure::StruckInRelease,
+        }
+    }
+}
+
+impl fmt::Display for Miss {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            Miss::OffTheEnd { end, by_mm } => write!(
+                f,
+                "lands {by_mm:.2} mm over the {} end of the fence",
+                end.as_str()
+            ),
+            Miss::Met { fence_deg } => write!(
+                f,
+                "is met by the fence turning back, at {fence_deg:.1}°, before the fence is at 0°"
+            ),
+            Miss::Under => write!(
+                f,
+                "is under the fence when the fence is back at 0°: the belt carries it away"
+            ),
+        }
+    }
+}
+
+/// One release through the model.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ReachLanding {
+    /// The center's position along the fence during the push (at the stop).
+    pub x_before: f64,
+    /// The center's position along the fence when it lands (and through
+    /// the catch).
+    pub x: f64,
+    /// The part's extent along the fence over the landing and the catch.
+    pub extent: (f64, f64),
+    /// From the part to the nearer fence end over the landing and the
+    /// catch, mm (negative: beyond it).
+    pub margin: f64,
+    /// That end.
+    pub end: Stop,
+    /// What goes wrong, if anything.
+    pub miss: Option<Miss>,
+}
+
+/// A part that comes down onto the fence's face while the fence is within
+/// this angle of 0° (and within the landing orientation's clearance from a
+/// divergent one, so that the fence's last turn cannot change the edge the
+/// catch ends on) lands as on the fence at rest: the remaining turn lifts
+/// it by a few percent of its distance from the pivot.
+pub const SOFT_LANDING_DEG: f64 = 10.0;
+
+/// Depth (part units) below which the fence and the part only touch.
+fn touch_tol(r: f64) -> f64 {
+    1e-6 * r.max(1e-9)
+}
+
+/// The release of a part resting on stable edge `j` with its center at `x`
+/// along fence `fence`, pushed by `alpha` (radians): the fence turns back,
+/// the part drifts down, lands and is caught. `pf` is the part's (true)
+/// push function.
+pub fn landing(pf: &PushFunction, fence: &Fence, j: usize, x: f64, alpha: f64) -> ReachLanding {
+    let s = pf.stable[j].angle;
+    let h = pf.radius(s);
+    let half = fence.length / 2.0;
+    let r = max_radius(pf);
+    let tol = touch_tol(r);
+    let center0 = fence.pivot.fence_point(alpha, x, h);
+    let rot = Rotation2::new(alpha - FRAC_PI_2 - s);
+    let pts: Vec<Vector2<f64>> = pf.hull.iter().map(|p| rot * (p - pf.center)).collect();
+    let theta = s - alpha;
+    let soft = pf.divergent_clearance(theta).min(rad(SOFT_LANDING_DEG));
+    let miss = return_meets(fence, center0, &pts, r, alpha, tol, soft);
+    let (lo, hi) = catch_extent(pf, theta);
+    let xl = center0.x;
+    let extent = (xl + lo, xl + hi);
+    let (margin, end) = if half - extent.1 <= extent.0 + half {
+        (half - extent.1, Stop::Right)
+    } else {
+        (extent.0 + half, Stop::Left)
+    };
+    let miss = miss.or_else(|| {
+        (margin < 0.0).then_some(Miss::OffTheEnd {
+            end,
+            by_mm: -margin,
+        })
+    });
+    ReachLanding {
+        x_before: x,
+        x: xl,
+        extent,
+        margin,
+        end,
+        miss,
+    }
+}
+
+/// Whether the fence, turning back from `alpha` to 0° at the push speed,
+/// meets the part (hull points `pts` about `center0` at the release)
+/// drifting down the belt, or leaves it under itself. A part that comes
+/// down onto the fence's face within `soft` (radians) of 0° has landed.
+fn return_meets(
+    fence: &Fence,
+    center0: Point2<f64>,
+    pts: &[Vector2<f64>],
+    r: f64,
+    alpha: f64,
+    tol: f64,
+    soft: f64,
+) -> Option<Miss> {
+    let half = fence.length / 2.0;
+    let v = fence.belt_speed;
+    let w = fence.push_speed;
+    let tp = alpha.abs() / w;
+    // Steps of at most 0.25° of the fence's turn and 0.5% of the part's
+    // radius of drift.
+    let n = ((alpha.abs() / rad(0.25)).max(v * tp / (0.005 * r)))
+        .ceil()
+        .clamp(1.0, 100_000.0) as usize;
+    let frame = |a: f64, p: Point2<f64>| {
+        let o = fence.pivot.fence_point(a, 0.0, 0.0);
+        let (sn, cs) = a.sin_cos();
+        let d = p - o;
+        (d.x * cs + d.y * sn, -d.x * sn + d.y * cs)
+    };
+    // Whether the part was wholly on the fence's face side at the last step.
+    let mut above = true;
+    for k in 1..=n {
+        let t = tp * k as f64 / n as f64;
+        let a = alpha - alpha.signum() * w * t;
+        let a = if k == n { 0.0 } else { a };
+        let c = center0 - Vector2::new(0.0, v * t);
+        let (uc, wc) = frame(a, c);
+        if wc - r > tol || uc.abs() - r >= half {
+            above = wc - r > tol || above;
+            continue;
+        }
+        // The hull in the fence's frame: the part meets the fence when the
+        // fence's line crosses it within the fence.
+        let (sn, cs) = a.sin_cos();
+        let (mut wmin, mut wmax) = (f64::INFINITY, f64::NEG_INFINITY);
+        let (mut ulo, mut uhi) = (f64::INFINITY, f64::NEG_INFINITY);
+        let m = pts.len();
+        let uw: Vec<(f64, f64)> = pts
+            .iter()
+            .map(|p| (uc + p.x * cs + p.y * sn, wc - p.x * sn + p.y * cs))
+            .collect();
+        for i in 0..m {
+            let (u0, w0) = uw[i];
+            wmin = wmin.min(w0);
+            wmax = wmax.max(w0);
+            let (u1, w1) = uw[(i + 1) % m];
+            if w0 == 0.0 && w1 == 0.0 {
+                ulo = ulo.min(u0.min(u1));
+                uhi = uhi.max(u0.max(u1));
+            } else if (w0 <= 0.0) != (w1 <= 0.0) || w0 == 0.0 {
+                let u = u0 + (u1 - u0) * (-w0) / (w1 - w0);
+                ulo = ulo.min(u);
+                uhi = uhi.max(u);
+            }
+        }
+        let crosses = wmin < -tol && wmax > tol && ulo < half && uhi > -half;
+        if crosses {
+            if above && a.abs() <= soft {
+                return None;
+            }
+            return Some(Miss::Met { fence_deg: deg(a) });
+        }
+        above = wmin >= -tol;
+        if k == n && wmax <= tol {
+            // Wholly on the belt's side of the fence at 0°, within its
+            // length: it will never touch it.
+            let (xlo, xhi) = uw
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), p| {
+                    (l.min(p.0), h.max(p.0))
+                });
+            if xlo < half && xhi > -half {
+                return Some(Miss::Under);
+            }
+        }
+    }
+    None
+}
+
+/// The part's extent along the fence (relative to its center) from relative
+/// orientation `theta` through its catch to the stable edge it ends on: the
+/// orientation sweeps the interval between them within their basin.
+fn catch_extent(pf: &PushFunction, theta: f64) -> (f64, f64) {
+    let (from, width) = match pf.push_index(theta) {
+        Some(j) => {
+            let st = &pf.stable[j];
+            if angle::ccw_dist(st.angle, theta) < angle::ccw_dist(st.angle, st.basin.1) {
+                (st.angle, angle::ccw_dist(st.angle, theta))
+            } else {
+                (theta, angle::ccw_dist(theta, st.angle))
+            }
+        }
+        None => (theta, 0.0),
+    };
+    // At relative orientation phi the world's +x is the part frame's
+    // direction phi + pi/2 (DOMAIN.md's theta: the fence's normal in the part
+    // frame); the extent is the support function there and opposite.
+    let hi = support_over(pf, from + FRAC_PI_2, width);
+    let lo = -support_over(pf, from - FRAC_PI_2, width);
+    (lo, hi)
+}
+
+/// The largest support value of the hull about its center over the
+/// directions `[from, from + width]` (CCW): exact, per vertex.
+fn support_over(pf: &PushFunction, from: f64, width: f64) -> f64 {
+    pf.hull
+        .iter()
+        .map(|p| {
+            let d = p - pf.center;
+            let n = d.norm();
+            if n == 0.0 {
+                return 0.0;
+            }
+            let beta = d.y.atan2(d.x);
+            if angle::ccw_dist(from, beta) <= width {
+                n
+            } else {
+                n * (from - beta).cos().max((from + width - beta).cos())
+            }
+        })
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+/// The planner's filter: a push is an action the machine can take from a
+/// state only when every orientation the part may be in lands clear.
+/// Evaluations are cached by stable edge and push (the representative
+/// pushes repeat across states).
+pub struct ReachRule<'a> {
+    pf: &'a PushFunction,
+    fence: Fence,
+    cache: RefCell<FxHashMap<(usize, u64), bool>>,
+}
+
+impl<'a> ReachRule<'a> {
+    /// The rule for `pf` on `fence`.
+    pub fn new(pf: &'a PushFunction, fence: Fence) -> ReachRule<'a> {
+        ReachRule {
+            pf,
+            fence,
+            cache: RefCell::new(FxHashMap::default()),
+        }
+    }
+
+    /// The fence.
+    pub fn fence(&self) -> &Fence {
+        &self.fence
+    }
+
+    /// Whether stable edge `j` pushed by `alpha` (from the stop the push
+    /// needs) lands clear.
+    pub fn edge_ok(&self, j: usize, alpha: f64) -> bool {
+        let key = (j, alpha.to_bits());
+        if let Some(&ok) = self.cache.borrow().get(&key) {
+            return ok;
+        }
+        let stop = super::tilt_for_push(alpha).stop();
+        let x = self.fence.at_stop(self.pf, j, stop);
+        let ok = landing(self.pf, &self.fence, j, x, alpha).miss.is_none();
+        self.cache.borrow_mut().insert(key, ok);
+        ok
+    }
+
+    /// Whether every member of the classes in `state` lands clear.
+    pub fn ok(&self, state: &[usize], alpha: f64) -> bool {
+        let q = self.pf.classes();
+        let m = self.pf.stable.len();
+        state
+            .iter()
+            .all(|&c| (c..m).step_by(q.max(1)).all(|j| self.edge_ok(j, alpha)))
+    }
+}
+
+/// Where a plan's landings come closest to a fence end.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ReachMargin {
+    /// The least distance, mm (negative: beyond the end).
+    pub margin_mm: f64,
+    /// At this stage (0-based).
+    pub stage: usize,
+    /// For the part resting on this stable edge before the stage.
+    pub stable: usize,
+    /// The end.
+    pub end: Stop,
+}
+
+/// The least margin over a plan's landings (`stages[k]` the landings of
+/// stage `k`, by stable edge), or `None` for a plan without stages.
+pub fn least_margin(stages: &[Vec<(usize, ReachLanding)>]) -> Option<ReachMargin> {
+    let mut best: Option<ReachMargin> = None;
+    for (k, st) in stages.iter().enumerate() {
+        for &(j, l) in st {
+            if best.is_none_or(|b| l.margin < b.margin_mm) {
+                best = Some(ReachMargin {
+                    margin_mm: l.margin,
+                    stage: k,
+                    stable: j,
+                    end: l.end,
+                });
+            }
+        }
+    }
+    best
+}
+
+/// Whether the fence of `opts.machine` can make every release of `plan`
+/// (from every orientation possible before each stage).
+pub fn plan_ok(pf: &PushFunction, plan: &super::Plan, opts: &super::PlanOptions) -> bool {
+    let rule = ReachRule::new(pf, Fence::of(&opts.machine, pf));
+    plan.stages.iter().all(|s| rule.ok(&s.before, s.push))
+}
+
+/// Why no plan the fence can execute exists under `opts` although one of
+/// `free_len` stages exists on orientations alone, and which machine change
+/// would give one: a longer fence (the shortest that works, to 1 mm), a
+/// rolling pivot (the smallest radius of those tried), a narrower push
+/// range or minimum range 0. `plan_len` plans under other options.
+pub fn explain(
+    pf: &PushFunction,
+    opts: &super::PlanOptions,
+    free_len: usize,
+    plan_len: impl Fn(&super::PlanOptions) -> Option<usize>,
+) -> String {
+    use super::PlanOptions;
+    let m = &opts.machine;
+    let fence = Fence::of(m, pf);
+    let l = fence.length;
+    let r = max_radius(pf);
+    let with_len = |len: f64| PlanOptions {
+        machine: Machine {
+            fence_length: len,
+            ..m.clone()
+        },
+        ..opts.clone()
+    };
+    let mut ways: Vec<String> = Vec::new();
+    // A longer fence: the first of a geometric series that works, then
+    // bisected down to 1 mm.
+    let mut prev = l;
+    for k in 1..=12 {
+        let len = l * 1.25f64.powi(k);
+        if let Some(n) = plan_len(&with_len(len)) {
+            let (mut lo, mut hi, mut best) = (prev, len, n);
+            while hi - lo > 1.0 {
+                let mid = 0.5 * (lo + hi);
+                match plan_len(&with_len(mid)) {
+                    Some(n) => {
+                        hi = mid;
+                        best = n;
+                    }
+                    None => lo = mid,
+                }
+            }
+            ways.push(format!(
+                "a fence of at least {:.0} mm (now {l:.0} mm; {})",
+                hi.ceil(),
+                super::stages_word(best)
+            ));
+            break;
+        }
+        prev = len;
+    }
+    // A rolling pivot on this fence.
+    for f in [0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0] {
+        let radius = f * r;
+        let o = PlanOptions {
+            machine: Machine {
+                pivot: Pivot::Rolling { radius },
+                fence_length: l,
+                ..m.clone()
+            },
+            ..opts.clone()
+        };
+        if let Some(n) = plan_len(&o) {
+            ways.push(format!(
+                "a rolling pivot of radius {radius:.1} mm ({})",
+                super::stages_word(n)
+            ));
+            break;
+        }
+    }
+    if opts.push_range_deg[1] - opts.push_range_deg[0] > 180.0 {
+        let o = PlanOptions {
+            push_range_deg: [-90.0, 90.0],
+            ..opts.clone()
+        };
+        if let Some(n) = plan_len(&o) {
+            ways.push(format!(
+                "pushes in (-90°, 90°) ({})",
+                super::stages_word(n)
+            ));
+        }
+    }
+    if opts.min_range_deg > 0.0 {
+        let o = PlanOptions {
+            min_range_deg: 0.0,
+            ..opts.clone()
+        };
+        if let Some(n) = plan_len(&o) {
+            ways.push(format!("minimum range 0° ({})", super::stages_word(n)));
+        }
+    }
+    let what = format!(
+        "no plan this machine can execute: every plan (the shortest has {}) releases the part where it lands off the {l:.0} mm fence, is met by the fence turning back, or ends under it",
+        super::stages_word(free_len)
+    );
+    if ways.is_empty() {
+        format!("{what}; no longer fence up to {:.0} mm, rolling pivot up to {:.0} mm or narrower push range helps", l * 1.25f64.powi(12), 4.0 * r)
+    } else {
+        format!("{what}; a plan exists with {}", ways.join(", or with "))
+    }
+}
+
+/// The reach of a replayed plan for reports (`plan`, `check`, JSON).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReachOut {
+    /// The fence's length, mm.
+    pub fence_length: f64,
+    /// The least distance from the part to a fence end at any landing
+    /// (through its catch), mm; negative: beyond the end.
+    pub margin: f64,
+    /// Where: the stage (1-based).
+    pub stage: usize,
+    /// The orientation the part is released from, degrees.
+    pub orientation_deg: f64,
+    /// The fence end it comes closest to.
+    pub end: Stop,
+}
+
+impl ReachOut {
+    /// The summary of `trace` (`None` without stages or without a fence).
+    pub fn of(trace: &super::replay::Trace, pf: &PushFunction) -> Option<ReachOut> {
+        let fence = trace.fence?;
+        let m = trace.reach_margin()?;
+        let r = |x: f64| (x * 1e6).round() / 1e6;
+        Some(ReachOut {
+            fence_length: r(fence.length),
+            margin: r(m.margin_mm),
+            stage: m.stage + 1,
+            orientation_deg: crate::angle::out_deg(pf.stable[m.stable].angle),
+            end: m.end,
+        })
+    }
+
+    /// One line of text: `fence reach: the closest landing is 12.300 mm
+    /// from the left end of the 255.0 mm fence (stage 2, from 45.000°)`.
+    pub fn line(&self, units: &str) -> String {
+        format!(
+            "fence reach: the closest landing is {:.3} {units} from the {} end of the {:.1} {units} fence (stage {}, from {:.3}°)",
+            self.margin,
+            self.end.as_str(),
+            self.fence_length,
+            self.stage,
+            self.orientation_deg
+        )
+    }
+}
