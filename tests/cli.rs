@@ -211,11 +211,21 @@ fn not_orientable_is_an_answer() {
     assert_eq!(out.status.code(), Some(0));
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["orientable"], false);
+    // The full range's plan pushes near 180°, which the default machine's
+    // fence cannot release (issue 21); the sliver left at minimum range 0
+    // in (-90°, 90°) is what remains.
+    let reason = v["reason"].as_str().unwrap();
     assert!(
-        v["reason"]
-            .as_str()
-            .unwrap()
-            .contains("1-stage plan exists with the full range")
+        reason.contains("no plan with pushes in (-90°, 90°) and 5° minimum range")
+            && reason.contains("1-stage plan exists in (-90°, 90°) with minimum range 0°"),
+        "{reason}"
+    );
+    let free = onejoc()
+        .args(["plan", "--preset", "half", "--ignore-reach", "parts/half_turn.toml"])
+        .output()
+        .unwrap();
+    assert!(
+        String::from_utf8_lossy(&free.stdout).contains("1-stage plan exists with the full range")
     );
     let out = onejoc()
         .args(["plan", "--push-range=-90,90", "parts/half_turn.toml"])
@@ -258,6 +268,7 @@ fn backchain_planner_from_the_cli() {
             "backchain",
             "--min-range",
             "0",
+            "--ignore-reach",
             "parts/octagon.toml",
         ])
         .output()
@@ -273,6 +284,7 @@ fn backchain_planner_from_the_cli() {
             "0",
             "--planner",
             "bfs",
+            "--ignore-reach",
             "parts/octagon.toml",
         ])
         .output()
@@ -881,7 +893,16 @@ fn the_top_belt_speed_scales_with_the_push_speed_down_to_tiny_ones() {
     // is proportional to the push speed, and a very slow fence keeps a
     // (very small) top speed rather than rounding to none.
     let top = |push: &str| -> (f64, String) {
-        let a = ["plan", "parts/right_triangle.toml", "--push-speed", push];
+        // On orientations alone: at 1e-9 °/s the returning fence could
+        // never leave the part, so no plan has a release this machine can
+        // make.
+        let a = [
+            "plan",
+            "parts/right_triangle.toml",
+            "--ignore-reach",
+            "--push-speed",
+            push,
+        ];
         let out = onejoc().args(a).arg("--json").output().unwrap();
         let v: Value = serde_json::from_slice(&out.stdout).unwrap();
         let text = onejoc().args(a).output().unwrap().stdout;

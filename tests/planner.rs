@@ -15,6 +15,23 @@ use onejoc::plan::bfs::{BfsResult, plan_bfs, plan_bfs_plain};
 use onejoc::plan::{Plan, PlanOptions, PlanOutcome, Preset, equivalence_ranges, plan};
 use proptest::prelude::*;
 
+/// The paper's rule on orientations alone (DOMAIN.md, "The planner's
+/// rule"): these tests hold the planners to it. The fence's reach filters
+/// the rule's actions further; `reach_*` tests cover it.
+fn rule() -> PlanOptions {
+    PlanOptions {
+        fence_reach: false,
+        ..PlanOptions::default()
+    }
+}
+
+fn rule_preset(p: Preset) -> PlanOptions {
+    PlanOptions {
+        fence_reach: false,
+        ..PlanOptions::with_preset(p)
+    }
+}
+
 fn load(name: &str) -> (Part, PushFunction) {
     let part = load_part(std::path::Path::new(&format!("parts/{name}.toml"))).unwrap();
     let pf = PushFunction::from_part(&part).unwrap();
@@ -52,13 +69,13 @@ fn collapsed(finals: &[f64], period: f64) -> bool {
 
 #[test]
 fn known_plan_lengths() {
-    let opts = PlanOptions::default();
+    let opts = rule();
     assert_eq!(the_plan(&load("square").1, &opts).stages.len(), 0);
     assert_eq!(the_plan(&load("hexagon").1, &opts).stages.len(), 0);
     assert_eq!(the_plan(&load("rectangle").1, &opts).stages.len(), 1);
     assert_eq!(the_plan(&load("right_triangle").1, &opts).stages.len(), 2);
     // The paper's Figure 14: two stages with the right half of the fence only.
-    let right = PlanOptions::with_preset(Preset::Right);
+    let right = rule_preset(Preset::Right);
     let p = the_plan(&load("right_triangle").1, &right);
     assert_eq!(p.stages.len(), 2);
     assert!(
@@ -70,7 +87,7 @@ fn known_plan_lengths() {
 
 #[test]
 fn square_says_it_is_already_oriented() {
-    let p = the_plan(&load("square").1, &PlanOptions::default());
+    let p = the_plan(&load("square").1, &rule());
     assert!(
         p.notes
             .iter()
@@ -81,7 +98,7 @@ fn square_says_it_is_already_oriented() {
 #[test]
 fn triangle_first_stage_is_a_true_shortest_first_stage() {
     let (_, pf) = load("right_triangle");
-    let p = the_plan(&pf, &PlanOptions::default());
+    let p = the_plan(&pf, &rule());
     let s = &p.stages[0];
     assert_eq!(s.before.len(), 3);
     // Each stage's range is an exact equivalence range holding its push.
@@ -105,7 +122,7 @@ fn every_shipped_plan_obeys_the_rule_and_executes_independently() {
     for path in part_files() {
         let part = load_part(&path).unwrap();
         let pf = PushFunction::from_part(&part).unwrap();
-        let opts = PlanOptions::default();
+        let opts = rule();
         let p = the_plan(&pf, &opts);
         let w = rad(opts.min_range_deg);
         for st in &p.stages {
@@ -140,7 +157,7 @@ fn every_shipped_plan_obeys_the_rule_and_executes_independently() {
 fn half_turn_part_needs_a_push_near_180() {
     let (_, pf) = load("half_turn");
     assert_eq!(pf.stable.len(), 2);
-    let half = PlanOptions::with_preset(Preset::Half);
+    let half = rule_preset(Preset::Half);
     assert!(matches!(
         plan(&pf, &half),
         PlanOutcome::NotOrientable { .. }
@@ -156,7 +173,7 @@ fn half_turn_part_needs_a_push_near_180() {
     if let PlanOutcome::Plan(p) = plan(&pf, &zero_half) {
         assert!(p.stages.iter().any(|s| deg(s.width()) < 1e-4), "{p:?}");
     }
-    let p = the_plan(&pf, &PlanOptions::default());
+    let p = the_plan(&pf, &rule());
     assert_eq!(p.stages.len(), 1);
     assert!(
         deg(p.stages[0].push.abs()) > 135.0,
@@ -168,7 +185,7 @@ fn half_turn_part_needs_a_push_near_180() {
 #[test]
 fn not_orientable_explains_what_would_work() {
     let (_, pf) = load("half_turn");
-    let PlanOutcome::NotOrientable { reason } = plan(&pf, &PlanOptions::with_preset(Preset::Half))
+    let PlanOutcome::NotOrientable { reason } = plan(&pf, &rule_preset(Preset::Half))
     else {
         panic!()
     };
@@ -187,7 +204,7 @@ fn search_limit_is_reported() {
     let (_, pf) = load("octagon");
     let opts = PlanOptions {
         max_states: 5,
-        ..PlanOptions::default()
+        ..rule()
     };
     assert!(matches!(plan(&pf, &opts), PlanOutcome::SearchLimit { .. }));
 }
@@ -255,7 +272,7 @@ proptest! {
         let part = Part::new("r", &verts, Some(c)).unwrap();
         let pf = PushFunction::from_part(&part).unwrap();
         prop_assume!(pf.classes() <= 6);
-        let opts = PlanOptions::default();
+        let opts = rule();
         if let BfsResult::Found(p) = plan_bfs(&pf, &opts) {
             let n = p.stages.len();
             if n > 0 {
@@ -274,10 +291,42 @@ proptest! {
         let part = Part::new("r", &verts, Some(c)).unwrap();
         let pf = PushFunction::from_part(&part).unwrap();
         prop_assume!(pf.classes() <= 8);
-        let opts = PlanOptions { min_range_deg: min, max_states: 200_000, ..PlanOptions::with_preset(Preset::ALL[which]) };
+        let opts = PlanOptions { min_range_deg: min, max_states: 200_000, ..rule_preset(Preset::ALL[which]) };
         let len = |r: BfsResult| match r { BfsResult::Found(p) => Some(Some(p.stages.len())), BfsResult::Exhausted { .. } => Some(None), BfsResult::Limit { .. } | BfsResult::Cancelled => None };
         if let (Some(a), Some(b)) = (len(plan_bfs(&pf, &opts)), len(plan_bfs_plain(&pf, &opts))) {
             prop_assert_eq!(a, b);
+        }
+    }
+
+    #[test]
+    fn reach_pruned_search_matches_plain_bfs_and_its_plans_land(verts in star_polygon(12), pick in 0usize..12, t in 0.0f64..0.8, which in 0usize..4, min in prop::sample::select(vec![0.0, 5.0]), rolling in prop::option::of(5.0f64..80.0)) {
+        // With the fence's reach the search gives up dominance (it is not
+        // exact there) after a first try on orientations alone: its length
+        // must be the plain search's with the same filter, never shorter
+        // than on orientations alone, and its plan must land on the fence.
+        let base = Part::new("r", &verts, None).unwrap();
+        let c = center_towards(&verts, [base.center.x, base.center.y], pick, t);
+        let part = Part::new("r", &verts, Some(c)).unwrap();
+        let pf = PushFunction::from_part(&part).unwrap();
+        prop_assume!(pf.classes() <= 8);
+        let mut opts = PlanOptions { min_range_deg: min, max_states: 200_000, fence_reach: true, ..rule_preset(Preset::ALL[which]) };
+        if let Some(radius) = rolling {
+            opts.machine.pivot = onejoc::machine::Pivot::Rolling { radius };
+        }
+        let free = PlanOptions { fence_reach: false, ..opts.clone() };
+        let len = |r: &BfsResult| match r { BfsResult::Found(p) => Some(Some(p.stages.len())), BfsResult::Exhausted { .. } => Some(None), BfsResult::Limit { .. } | BfsResult::Cancelled => None };
+        let fast = plan_bfs(&pf, &opts);
+        if let (Some(a), Some(b)) = (len(&fast), len(&plan_bfs_plain(&pf, &opts))) {
+            prop_assert_eq!(a, b);
+        }
+        if let (Some(Some(a)), Some(Some(f))) = (len(&fast), len(&plan_bfs(&pf, &free))) {
+            prop_assert!(a >= f);
+        }
+        if let BfsResult::Found(p) = &fast {
+            prop_assert!(onejoc::plan::reach::plan_ok(&pf, p, &opts));
+            let trace = onejoc::plan::replay::replay_plan(&pf, p);
+            prop_assert_eq!(&trace.verdict, &onejoc::plan::replay::Verdict::Valid);
+            prop_assert!(trace.reach_margin().is_none_or(|m| m.margin_mm >= 0.0));
         }
     }
 
@@ -286,7 +335,7 @@ proptest! {
         let verts = [a, b, cc];
         let Ok(part) = Part::new("tri", &verts, None) else { return Ok(()) };
         let pf = PushFunction::from_part(&part).unwrap();
-        let opts = PlanOptions { min_range_deg: 0.0, ..PlanOptions::with_preset(Preset::Half) };
+        let opts = PlanOptions { min_range_deg: 0.0, ..rule_preset(Preset::Half) };
         let bc = backchain_length(&pf, &opts);
         prop_assert!(bc.is_some(), "triangle {:?} not orientable in (-90, 90)", verts);
         match plan_bfs(&pf, &opts) {
@@ -301,7 +350,7 @@ proptest! {
         let c = center_towards(&verts, [base.center.x, base.center.y], pick, t);
         let part = Part::new("r", &verts, Some(c)).unwrap();
         let pf = PushFunction::from_part(&part).unwrap();
-        let opts = PlanOptions { min_range_deg: 0.0, ..PlanOptions::default() };
+        let opts = PlanOptions { min_range_deg: 0.0, ..rule() };
         let bc = plan_backchain(&pf, &opts);
         prop_assert!(bc.is_ok(), "not orientable with the full range");
         let bc = bc.unwrap();
@@ -322,7 +371,7 @@ proptest! {
         let c = center_towards(&verts, [base.center.x, base.center.y], pick, t);
         let part = Part::new("r", &verts, Some(c)).unwrap();
         let pf = PushFunction::from_part(&part).unwrap();
-        let opts = PlanOptions { min_range_deg: 0.0, ..PlanOptions::with_preset(Preset::ALL[which]) };
+        let opts = PlanOptions { min_range_deg: 0.0, ..rule_preset(Preset::ALL[which]) };
         let bc = backchain_length(&pf, &opts);
         match plan_bfs(&pf, &opts) {
             BfsResult::Found(p) => prop_assert_eq!(Some(p.stages.len()), bc),
@@ -347,7 +396,7 @@ fn backchaining_plans_a_near_circle() {
     assert!(pf.stable.len() >= 8, "{}", pf.stable.len());
     let opts = PlanOptions {
         min_range_deg: 0.0,
-        ..PlanOptions::default()
+        ..rule()
     };
     let p = plan_backchain(&pf, &opts).unwrap();
     let pushes: Vec<f64> = p.stages.iter().map(|s| s.push).collect();
@@ -404,7 +453,7 @@ proptest! {
         let part = Part::new("r", &verts, Some(c)).unwrap();
         let pf = PushFunction::from_part(&part).unwrap();
         prop_assume!(pf.classes() <= 5);
-        let opts = PlanOptions::default();
+        let opts = rule();
         let BfsResult::Found(plain) = plan_bfs(&pf, &opts) else {
             prop_assert!(plan_robust(&pf, &opts).is_err());
             return Ok(());
@@ -472,7 +521,7 @@ fn center_tolerance_is_confirmed_by_the_executor() {
     let mut tight_checked = 0;
     for name in ["right_triangle", "rectangle", "l_bracket", "goldberg_quad"] {
         let (part, pf) = load(name);
-        let p = the_plan(&pf, &PlanOptions::default());
+        let p = the_plan(&pf, &rule());
         let r = center_tolerance(&pf, &p, false);
         assert!(r > 0.0, "{name}");
         let pushes: Vec<f64> = p.stages.iter().map(|s| s.push).collect();
@@ -520,7 +569,7 @@ fn center_tolerance_is_confirmed_by_the_executor() {
 fn tradeoff_starts_at_the_robust_plan_and_buys_margin_with_stages() {
     use onejoc::plan::robust::{plan_robust, tradeoff};
     let (_, pf) = load("right_triangle");
-    let opts = PlanOptions::default();
+    let opts = rule();
     let rows = tradeoff(&pf, &opts, 2).unwrap();
     let r = plan_robust(&pf, &opts).unwrap();
     assert_eq!(rows[0].0, r.plan.stages.len());
@@ -545,7 +594,7 @@ fn tradeoff_starts_at_the_robust_plan_and_buys_margin_with_stages() {
 fn the_default_planner_returns_the_most_robust_shortest_plan() {
     for name in ["right_triangle", "octagon", "goldberg_quad", "l_bracket"] {
         let (_, pf) = load(name);
-        let opts = PlanOptions::default();
+        let opts = rule();
         let PlanOutcome::Plan(auto) = onejoc::plan::plan_auto(&pf, &opts) else {
             panic!()
         };
@@ -564,12 +613,12 @@ fn the_default_planner_returns_the_most_robust_shortest_plan() {
 fn plans_for_a_center_radius_hold_for_sampled_centers_and_say_the_largest_radius() {
     for name in ["right_triangle", "l_bracket", "goldberg_quad", "octagon"] {
         let (part, pf) = load(name);
-        let largest = onejoc::plan::uncertain::largest_radius(&pf, &PlanOptions::default());
+        let largest = onejoc::plan::uncertain::largest_radius(&pf, &rule());
         assert!(largest > 0.0, "{name}");
         let r = 0.8 * largest;
         let opts = PlanOptions {
             center_radius: r,
-            ..PlanOptions::default()
+            ..rule()
         };
         let PlanOutcome::Plan(p) = onejoc::plan::plan_auto(&pf, &opts) else {
             panic!("{name}")
@@ -614,7 +663,7 @@ fn plans_for_a_center_radius_hold_for_sampled_centers_and_say_the_largest_radius
     let (_, pf) = load("right_triangle");
     let opts = PlanOptions {
         center_radius: 50.0,
-        ..PlanOptions::default()
+        ..rule()
     };
     let PlanOutcome::NotOrientable { reason } = onejoc::plan::plan_auto(&pf, &opts) else {
         panic!()
@@ -649,7 +698,7 @@ fn the_triangles_plan_by_hand() {
     for (c, h) in cuts.iter().zip(by_hand) {
         assert!((c - h).abs() < 1e-3, "{cuts:?}");
     }
-    let p = the_plan(&pf, &PlanOptions::default());
+    let p = the_plan(&pf, &rule());
     let s = &p.stages[0];
     assert!((deg(s.range.0) - 63.435).abs() < 1e-3 && (deg(s.range.1) - 77.471).abs() < 1e-3);
     let after: Vec<f64> = s.after.iter().map(|&j| deg(pf.stable[j].angle)).collect();
@@ -658,7 +707,7 @@ fn the_triangles_plan_by_hand() {
     );
     // The paper's Figure 14 plan uses the right half of the fence only and
     // also takes two stages; the first stage needs no other range.
-    let right = the_plan(&pf, &PlanOptions::with_preset(Preset::Right));
+    let right = the_plan(&pf, &rule_preset(Preset::Right));
     assert_eq!(right.stages.len(), 2);
     assert!((deg(right.stages[0].range.0) - 63.435).abs() < 1e-3);
 }

@@ -329,25 +329,35 @@ fn a_plan_for_a_center_radius_survives_centers_anywhere_in_the_disk() {
     let part = load_part(Path::new("parts/right_triangle.toml")).unwrap();
     let pf = PushFunction::from_part(&part).unwrap();
     let r = 3.0;
-    let opts = PlanOptions {
-        center_radius: r,
-        ..PlanOptions::default()
-    };
-    let PlanOutcome::Plan(for_r) = onejoc::plan::plan_auto(&pf, &opts) else {
-        panic!()
-    };
-    let PlanOutcome::Plan(plain) = onejoc::plan::plan_auto(&pf, &PlanOptions::default()) else {
-        panic!()
-    };
-    // The plain plan's proven tolerance is below R; the R plan's is at least R.
-    assert!(onejoc::plan::tolerance::center_tolerance(&pf, &plain, true) < r);
-    assert!(onejoc::plan::tolerance::center_tolerance(&pf, &for_r, true) >= r);
     // A long fence, so that the big pushes land on it (a fixed pivot at the
     // middle swings the part far); this compares orientations, not fences.
+    // Both plans are made for it (their releases land on it).
     let m = Machine {
         fence_length: 20.0 * part.max_radius(),
         ..Machine::default()
     };
+    let base = PlanOptions {
+        machine: m.clone(),
+        ..PlanOptions::default()
+    };
+    let opts = PlanOptions {
+        center_radius: r,
+        ..base.clone()
+    };
+    let PlanOutcome::Plan(for_r) = onejoc::plan::plan_auto(&pf, &opts) else {
+        panic!()
+    };
+    let PlanOutcome::Plan(plain) = onejoc::plan::plan_auto(&pf, &base) else {
+        panic!()
+    };
+    // The plain plan's proven tolerance is below R; the R plan's is at least R.
+    assert!(onejoc::plan::tolerance::center_tolerance(&pf, &plain, true) < r);
+    // (At least R to the bisection's resolution, 1e-6 of the part's size:
+    // a tilt at the disk's lower limit makes it exactly R.)
+    assert!(
+        onejoc::plan::tolerance::center_tolerance(&pf, &for_r, true)
+            >= r - 1e-6 * part.max_radius()
+    );
     let noise = Noise {
         center_disk_mm: r,
         ..Noise::default()

@@ -81,7 +81,14 @@ fn keys_move_through_the_plan() {
 
 #[test]
 fn presets_and_min_range_replan() {
-    let mut a = app("half_turn");
+    // The half turn's push near 180° needs a machine whose fence can
+    // release it (issue 21): its saved plan's (a slow belt, a rolling pivot).
+    let mut i = init("half_turn");
+    i.opts.machine = load_plan(Path::new("plans/half_turn.toml"))
+        .unwrap()
+        .options
+        .machine;
+    let mut a = open(i).unwrap();
     assert_eq!(stages(&a), 1);
     key(&mut a, KeyCode::Char('p')); // full -> half
     assert_eq!(a.opts.push_range_deg, [-90.0, 90.0]);
@@ -457,7 +464,12 @@ fn a_reload_follows_the_files_center_uncertainty() {
     // nominal plan's center tolerance is 2.73 mm).
     assert_eq!(stages(&a), 3);
     let fig = a.shown.as_ref().unwrap().figures.clone().unwrap();
-    assert!(fig.center_tolerance >= 3.0, "{}", fig.center_tolerance);
+    // (To the bisection's resolution, 1e-6 of the part's 41.2 mm radius.)
+    assert!(
+        fig.center_tolerance >= 3.0 - 5e-5,
+        "{}",
+        fig.center_tolerance
+    );
     // With the command line's --center-radius, the file does not change it.
     let mut i = init("right_triangle");
     i.center_from_file = false;

@@ -85,6 +85,12 @@ fn search(pf: &PushFunction, opts: &PlanOptions) -> Result<Option<Vec<f64>>, usi
     }
     let widths = zone_widths(pf, r);
     let allowed = allowed_range(opts);
+    // The fence's reach, for the nominal center (as in the other
+    // planners); dominance is not exact with it, so it is off then.
+    let reach = opts
+        .fence_reach
+        .then(|| super::reach::ReachRule::new(pf, super::reach::Fence::of(&opts.machine, pf)));
+    let prune = reach.is_none();
     let min_w = rad(opts.min_range_deg);
     let start = ClassSet::full(q);
     let mut nodes: Vec<(ClassSet, usize, f64)> = vec![(start.clone(), usize::MAX, 0.0)];
@@ -99,6 +105,9 @@ fn search(pf: &PushFunction, opts: &PlanOptions) -> Result<Option<Vec<f64>>, usi
                 continue;
             }
             let alpha = 0.5 * (a + b);
+            if reach.as_ref().is_some_and(|rr| !rr.ok(&state, alpha)) {
+                continue;
+            }
             if let Some(next) = apply(pf, &state, alpha) {
                 cands.push((b - a, alpha, next));
             }
@@ -106,9 +115,10 @@ fn search(pf: &PushFunction, opts: &PlanOptions) -> Result<Option<Vec<f64>>, usi
         cands.sort_by(|x, y| x.2.len().cmp(&y.2.len()).then(y.0.total_cmp(&x.0)));
         for (_, alpha, next) in cands {
             if seen.contains_key(&next)
-                || nodes
-                    .iter()
-                    .any(|(s, _, _)| s.len() >= 2 && s.len() < next.len() && s.is_subset(&next))
+                || (prune
+                    && nodes.iter().any(|(s, _, _)| {
+                        s.len() >= 2 && s.len() < next.len() && s.is_subset(&next)
+                    }))
             {
                 continue;
             }
