@@ -449,8 +449,8 @@ pub fn plan_ok(pf: &PushFunction, plan: &super::Plan, opts: &super::PlanOptions)
 /// Why no plan the fence can execute exists under `opts` although one of
 /// `free_len` stages exists on orientations alone, and which machine change
 /// would give one: a longer fence (the shortest that works, to 1 mm), a
-/// rolling pivot (the smallest radius of those tried), a narrower push
-/// range or minimum range 0. `plan_len` plans under other options.
+/// rolling pivot (the smallest radius of those tried), a slower belt, a
+/// narrower push range or minimum range 0. `plan_len` plans under other options.
 pub fn explain(
     pf: &PushFunction,
     opts: &super::PlanOptions,
@@ -515,6 +515,25 @@ pub fn explain(
             break;
         }
     }
+    // A slower belt: the part drifts less while the fence turns back.
+    for f in [0.5, 0.25, 0.1, 0.05] {
+        let o = PlanOptions {
+            machine: Machine {
+                belt_speed: m.belt_speed * f,
+                fence_length: l,
+                ..m.clone()
+            },
+            ..opts.clone()
+        };
+        if let Some(n) = plan_len(&o) {
+            ways.push(format!(
+                "a belt of {} mm/s ({})",
+                (m.belt_speed * f * 1e3).round() / 1e3,
+                super::stages_word(n)
+            ));
+            break;
+        }
+    }
     if opts.push_range_deg[1] - opts.push_range_deg[0] > 180.0 {
         let o = PlanOptions {
             push_range_deg: [-90.0, 90.0],
@@ -537,7 +556,7 @@ pub fn explain(
         }
     }
     let what = format!(
-        "no plan this machine can execute: every plan (the shortest has {}) releases the part where it lands off the {l:.0} mm fence, is met by the fence turning back, or ends under it",
+        "no plan this machine can execute: in every plan (the shortest on orientations alone has {}) some release lands the part off the {l:.0} mm fence, is met by the fence turning back, or leaves the part under it",
         super::stages_word(free_len)
     );
     if ways.is_empty() {
