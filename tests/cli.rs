@@ -221,7 +221,13 @@ fn not_orientable_is_an_answer() {
         "{reason}"
     );
     let free = onejoc()
-        .args(["plan", "--preset", "half", "--ignore-reach", "parts/half_turn.toml"])
+        .args([
+            "plan",
+            "--preset",
+            "half",
+            "--ignore-reach",
+            "parts/half_turn.toml",
+        ])
         .output()
         .unwrap();
     assert!(

@@ -21,9 +21,9 @@ fn every_part_exports_well_formed_pictures() {
             onejoc::plan::PlanOutcome::Plan(p) => Some(p),
             _ => None,
         };
-        let trace = plan.as_ref().map(|p| {
-            onejoc::plan::replay::replay_plan(&pf, p)
-        });
+        let trace = plan
+            .as_ref()
+            .map(|p| onejoc::plan::replay::replay_plan(&pf, p));
         let m = onejoc::machine::Machine::default();
         let limiting = trace.as_ref().and_then(|t| {
             let stages = onejoc::stability::PushStage::of_trace(&pf, t);

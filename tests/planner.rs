@@ -185,8 +185,7 @@ fn half_turn_part_needs_a_push_near_180() {
 #[test]
 fn not_orientable_explains_what_would_work() {
     let (_, pf) = load("half_turn");
-    let PlanOutcome::NotOrientable { reason } = plan(&pf, &rule_preset(Preset::Half))
-    else {
+    let PlanOutcome::NotOrientable { reason } = plan(&pf, &rule_preset(Preset::Half)) else {
         panic!()
     };
     assert!(

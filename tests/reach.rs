@@ -116,7 +116,11 @@ fn slow(part: &Part, pf: &PushFunction, fence: &Fence, j: usize, alpha: f64) -> 
     let c = [part.center.x, part.center.y];
     let hull = &pf.hull;
     let s = pf.stable[j].angle;
-    let stop = if alpha >= 0.0 { Stop::Right } else { Stop::Left };
+    let stop = if alpha >= 0.0 {
+        Stop::Right
+    } else {
+        Stop::Left
+    };
     // Resting on the edge at 0°: normal down; against the stop.
     let rot = Rotation2::new(-std::f64::consts::FRAC_PI_2 - s);
     let q: Vec<Vector2<f64>> = hull.iter().map(|p| rot * (p - part.center)).collect();
@@ -131,15 +135,27 @@ fn slow(part: &Part, pf: &PushFunction, fence: &Fence, j: usize, alpha: f64) -> 
     let center = at(alpha, &Vector2::new(0.0, 0.0));
     let r = part.max_radius();
     let tp = alpha.abs() / fence.push_speed;
-    let n = 20 * ((alpha.abs() / 0.25f64.to_radians()).max(fence.belt_speed * tp / (0.005 * r))).ceil() as usize;
+    let n = 20
+        * ((alpha.abs() / 0.25f64.to_radians()).max(fence.belt_speed * tp / (0.005 * r))).ceil()
+            as usize;
     let mut crossing = None;
     let mut above = true;
     let mut under = false;
     for k in 1..=n.max(1) {
         let t = tp * k as f64 / n.max(1) as f64;
-        let a = if k == n.max(1) { 0.0 } else { alpha - alpha.signum() * fence.push_speed * t };
-        let pts: Vec<Point2<f64>> = world.iter().map(|p| p - Vector2::new(0.0, fence.belt_speed * t)).collect();
-        let (e0, e1) = (fence.pivot.fence_point(a, -half, 0.0), fence.pivot.fence_point(a, half, 0.0));
+        let a = if k == n.max(1) {
+            0.0
+        } else {
+            alpha - alpha.signum() * fence.push_speed * t
+        };
+        let pts: Vec<Point2<f64>> = world
+            .iter()
+            .map(|p| p - Vector2::new(0.0, fence.belt_speed * t))
+            .collect();
+        let (e0, e1) = (
+            fence.pivot.fence_point(a, -half, 0.0),
+            fence.pivot.fence_point(a, half, 0.0),
+        );
         // Cyrus-Beck clip of e0..e1 by the CCW convex polygon.
         let d = e1 - e0;
         let (mut t0, mut t1) = (0.0f64, 1.0f64);
@@ -173,7 +189,10 @@ fn slow(part: &Part, pf: &PushFunction, fence: &Fence, j: usize, alpha: f64) -> 
         above = wmin >= -1e-4 * r;
         if k == n.max(1) {
             let xs = pts.iter().map(|p| p.x);
-            let (lo, hi) = (xs.clone().fold(f64::INFINITY, f64::min), xs.fold(f64::NEG_INFINITY, f64::max));
+            let (lo, hi) = (
+                xs.clone().fold(f64::INFINITY, f64::min),
+                xs.fold(f64::NEG_INFINITY, f64::max),
+            );
             under = wmax <= 1e-9 * r && lo < half && hi > -half;
         }
     }
@@ -246,15 +265,33 @@ fn landings_agree_with_a_slow_independent_reference() {
         if pf.divergent_clearance(theta) < 1f64.to_radians() {
             continue;
         }
-        let stop = if alpha >= 0.0 { Stop::Right } else { Stop::Left };
+        let stop = if alpha >= 0.0 {
+            Stop::Right
+        } else {
+            Stop::Left
+        };
         let fast = landing(&pf, &fence, j, fence.at_stop(&pf, j, stop), alpha);
         let slo = slow(&part, &pf, &fence, j, alpha);
         if std::env::var("DBG").is_ok_and(|v| v == k.to_string()) {
-            eprintln!("case {k}: fence {fence:?} j {j} alpha {} theta {} clearance {} fast {fast:?} slow crossing {:?} under {} x {} extent {:?}", alpha.to_degrees(), theta.to_degrees(), pf.divergent_clearance(theta).to_degrees(), slo.crossing, slo.under, slo.x, slo.extent);
+            eprintln!(
+                "case {k}: fence {fence:?} j {j} alpha {} theta {} clearance {} fast {fast:?} slow crossing {:?} under {} x {} extent {:?}",
+                alpha.to_degrees(),
+                theta.to_degrees(),
+                pf.divergent_clearance(theta).to_degrees(),
+                slo.crossing,
+                slo.under,
+                slo.x,
+                slo.extent
+            );
         }
         cases += 1;
         let tol = 1e-6 * r;
-        assert!((fast.x - slo.x).abs() < tol, "case {k}: x {} vs {}", fast.x, slo.x);
+        assert!(
+            (fast.x - slo.x).abs() < tol,
+            "case {k}: x {} vs {}",
+            fast.x,
+            slo.x
+        );
         assert!(
             (fast.extent.0 - slo.extent.0).abs() < 1e-4 * r
                 && (fast.extent.1 - slo.extent.1).abs() < 1e-4 * r,
@@ -272,21 +309,31 @@ fn landings_agree_with_a_slow_independent_reference() {
                     "case {k}: met at {fence_deg}° vs {}°",
                     a.to_degrees()
                 );
-                assert!(!(above && a.abs() <= soft - 1e-3), "case {k}: a soft landing");
+                assert!(
+                    !(above && a.abs() <= soft - 1e-3),
+                    "case {k}: a soft landing"
+                );
             }
             Some(Miss::Under) => {
                 under += 1;
-                assert!(slo.under && slo.crossing.is_none_or(|(a, ab)| ab && a.abs() <= soft + 1e-3));
+                assert!(
+                    slo.under
+                        && slo
+                            .crossing
+                            .is_none_or(|(a, ab)| ab && a.abs() <= soft + 1e-3)
+                );
             }
             other => {
                 // No crossing (but a soft landing), not under: the landing
                 // is judged on its extent.
                 assert!(
-                    slo.crossing.is_none_or(|(a, ab)| ab && a.abs() <= soft + 1e-2),
+                    slo.crossing
+                        .is_none_or(|(a, ab)| ab && a.abs() <= soft + 1e-2),
                     "case {k}: {other:?} but the slow reference crosses at {:?}",
                     slo.crossing
                 );
-                let margin = (fence.length / 2.0 - slo.extent.1).min(slo.extent.0 + fence.length / 2.0);
+                let margin =
+                    (fence.length / 2.0 - slo.extent.1).min(slo.extent.0 + fence.length / 2.0);
                 if margin < -1e-3 * r {
                     assert!(matches!(other, Some(Miss::OffTheEnd { .. })), "case {k}");
                     off += 1;
@@ -298,7 +345,10 @@ fn landings_agree_with_a_slow_independent_reference() {
         }
     }
     eprintln!("{cases} cases: met {met}, under {under}, off the end {off}, clear {clear}");
-    assert!(cases >= 300 && met >= 50 && under >= 5 && off >= 2 && clear >= 50, "{cases} {met} {under} {off} {clear}");
+    assert!(
+        cases >= 300 && met >= 50 && under >= 5 && off >= 2 && clear >= 50,
+        "{cases} {met} {under} {off} {clear}"
+    );
 }
 
 /// 30 random parts: jittered n-gons of 3 to 12 corners.
@@ -306,7 +356,12 @@ fn random_parts() -> Vec<Part> {
     (0..30u64)
         .filter_map(|k| {
             let n = 3 + (k as usize * 7) % 10;
-            Part::new(&format!("p{k}"), &jittered_ngon(n, 40.0, 0.6, 1000 + k), None).ok()
+            Part::new(
+                format!("p{k}"),
+                &jittered_ngon(n, 40.0, 0.6, 1000 + k),
+                None,
+            )
+            .ok()
         })
         .collect()
 }
@@ -372,7 +427,10 @@ fn on_thirty_random_parts_every_noise_free_trial_of_the_default_plan_succeeds() 
         "planned {planned}, refused {refused}; on orientations alone {free_lost} of 30 plans lose trials"
     );
     assert!(planned >= 20, "{planned}");
-    assert!(free_lost >= 1, "the reach changed no plan: the test checks nothing");
+    assert!(
+        free_lost >= 1,
+        "the reach changed no plan: the test checks nothing"
+    );
 }
 
 fn half_turn() -> (Part, PushFunction) {
@@ -401,7 +459,10 @@ fn a_push_near_180_needs_a_rolling_pivot_on_a_short_fence() {
     let PlanOutcome::NotOrientable { reason } = plan_auto(&pf, &fixed) else {
         panic!("a fixed pivot planned the half turn")
     };
-    assert!(reason.contains("no plan this machine can execute"), "{reason}");
+    assert!(
+        reason.contains("no plan this machine can execute"),
+        "{reason}"
+    );
     assert!(reason.contains("rolling pivot"), "{reason}");
     // On orientations alone the plan pushes 155° and the simulator loses
     // every trial off the fence, as the replay says.
@@ -416,7 +477,11 @@ fn a_push_near_180_needs_a_rolling_pivot_on_a_short_fence() {
     let prog = Program::of_plan(&part, &pf, &fp, &free.machine);
     let rep = trials(&part, &pf, &prog, &free.machine, Noise::default(), 2000, 3);
     assert_eq!(rep.successes, 0, "{:?}", rep.failures);
-    assert!(rep.failures.contains_key("off_the_fence"), "{:?}", rep.failures);
+    assert!(
+        rep.failures.contains_key("off_the_fence"),
+        "{:?}",
+        rep.failures
+    );
     // A rolling pivot: the same push, every trial on the fence.
     let rolling = PlanOptions {
         machine: Machine {
@@ -431,6 +496,14 @@ fn a_push_near_180_needs_a_rolling_pivot_on_a_short_fence() {
     assert_eq!(rp.stages.len(), 1);
     assert!((rp.stages[0].push - fp.stages[0].push).abs() < 1e-12);
     let prog = Program::of_plan(&part, &pf, &rp, &rolling.machine);
-    let rep = trials(&part, &pf, &prog, &rolling.machine, Noise::default(), 2000, 3);
+    let rep = trials(
+        &part,
+        &pf,
+        &prog,
+        &rolling.machine,
+        Noise::default(),
+        2000,
+        3,
+    );
     assert_eq!(rep.successes, 2000, "{:?}", rep.failures);
 }

@@ -703,6 +703,50 @@ fn readme_frames_are_what_render_draws() {
         "README does not show {file}"
     );
     assert!(frame.contains("≠ step 8: stage 3: turned"), "{frame}");
+    // The fence's reach: the half turn's 155° push on a fixed pivot lands
+    // over the left end (marked in the part view and the state panel); on
+    // a rolling pivot the same push lands clear.
+    let half = |rolling: bool| {
+        let mut i = init("half_turn");
+        i.opts.machine = onejoc::machine::Machine {
+            belt_speed: 2.0,
+            fence_length: 310.0,
+            pivot: if rolling {
+                onejoc::machine::Pivot::Rolling { radius: 35.0 }
+            } else {
+                onejoc::machine::Pivot::Fixed
+            },
+            ..Default::default()
+        };
+        i.opts.fence_reach = rolling;
+        i
+    };
+    for (file, rolling, mark) in [
+        ("assets/reach_fixed.txt", false, "✗ lands 0.9 mm over"),
+        ("assets/reach_rolling.txt", true, "99 mm to spare"),
+    ] {
+        let frame = render_frame(
+            half(rolling),
+            FrameRequest {
+                step: 4,
+                phase: 0.9,
+                size: (100, 32),
+                push_view: None,
+            },
+        )
+        .unwrap();
+        assert_eq!(
+            frame,
+            std::fs::read_to_string(file).unwrap(),
+            "{file} is stale: regenerate with tools/update_frames.sh"
+        );
+        assert!(
+            readme.contains(frame.trim_end()),
+            "README does not show {file}"
+        );
+        assert!(frame.contains(mark), "{frame}");
+        assert!(frame.contains("push +155.00°"), "{frame}");
+    }
 }
 
 /// The part view draws the simulator's runs: each pose is where

@@ -10,6 +10,8 @@ cargo build --release -q
 ./target/release/onejoc render tests/parts/triangle_moved_vertex.toml --plan plans/right_triangle.toml --step 2 --size 80x24 > assets/debugger_80x24.txt
 ./target/release/onejoc render tests/parts/triangle_moved_vertex.toml --plan plans/right_triangle.toml --step 4 --size 120x40 > assets/debugger_120x40.txt
 ./target/release/onejoc render --plan plans/octagon.toml --trial 2542264813216185 --step 8 --phase 0.3 --size 100x32 > assets/trial_octagon_step8.txt
+./target/release/onejoc render parts/half_turn.toml --belt-speed 2 --fence-length 310 --ignore-reach --step 4 --phase 0.9 --size 100x32 > assets/reach_fixed.txt
+./target/release/onejoc render parts/half_turn.toml --belt-speed 2 --fence-length 310 --rolling-pivot 35 --step 4 --phase 0.9 --size 100x32 > assets/reach_rolling.txt
 python3 - <<'PY'
 import re
 r = open("README.md").read()

@@ -387,7 +387,16 @@ pub fn plan_text(p: &PlanOut) -> String {
     for note in &p.notes {
         let _ = writeln!(s, "note: {note}");
     }
-    if let (Some(r), Some(n)) = (&p.robustness, p.shortest_plans) {
+    if let (Some(r), Some(n)) = (&p.robustness, p.shortest_plans)
+        && n == 1.0
+        && p.shortest_plans_exact != Some(false)
+    {
+        let _ = writeln!(
+            s,
+            "the only shortest plan: narrowest range {:.3}°, clearance {:.3}°, tilt limit {:.2}°",
+            r.range_deg, r.clearance_deg, r.tilt_deg
+        );
+    } else if let (Some(r), Some(n)) = (&p.robustness, p.shortest_plans) {
         let _ = writeln!(
             s,
             "the most robust of {}{} shortest plans: narrowest range {:.3}°, clearance {:.3}°, tilt limit {:.2}°",

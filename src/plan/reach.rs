@@ -540,10 +540,7 @@ pub fn explain(
             ..opts.clone()
         };
         if let Some(n) = plan_len(&o) {
-            ways.push(format!(
-                "pushes in (-90°, 90°) ({})",
-                super::stages_word(n)
-            ));
+            ways.push(format!("pushes in (-90°, 90°) ({})", super::stages_word(n)));
         }
     }
     if opts.min_range_deg > 0.0 {
@@ -560,7 +557,11 @@ pub fn explain(
         super::stages_word(free_len)
     );
     if ways.is_empty() {
-        format!("{what}; no longer fence up to {:.0} mm, rolling pivot up to {:.0} mm or narrower push range helps", l * 1.25f64.powi(12), 4.0 * r)
+        format!(
+            "{what}; no longer fence up to {:.0} mm, rolling pivot up to {:.0} mm or narrower push range helps",
+            l * 1.25f64.powi(12),
+            4.0 * r
+        )
     } else {
         format!("{what}; a plan exists with {}", ways.join(", or with "))
     }

@@ -41,8 +41,8 @@ use std::fmt;
 use serde::Serialize;
 
 use super::file::PlanFile;
-use super::reach::{self, Fence, Miss, ReachLanding, ReachMargin};
 use super::program::{Step, StepKind};
+use super::reach::{self, Fence, Miss, ReachLanding, ReachMargin};
 use super::{
     NARROW_RANGE_DEG, Plan, PlanOptions, Planner, Stage, Warning, edge_warnings, members,
     range_containing, tilt_for_push,
@@ -804,6 +804,23 @@ fn contains(set: &[f64], d: f64) -> bool {
 
 fn same_set(a: &[f64], b: &[f64]) -> bool {
     a.len() == b.len() && a.iter().all(|x| contains(b, *x))
+}
+
+impl StageTrace {
+    /// The stage's worst landing: the first that misses, else the one
+    /// closest to a fence end (stable edge, landing); `None` without a
+    /// fence.
+    pub fn worst_landing(&self) -> Option<(usize, ReachLanding)> {
+        self.landings
+            .iter()
+            .find(|(_, l)| l.miss.is_some())
+            .or_else(|| {
+                self.landings
+                    .iter()
+                    .min_by(|a, b| a.1.margin.total_cmp(&b.1.margin))
+            })
+            .copied()
+    }
 }
 
 impl Trace {

@@ -116,7 +116,13 @@ impl Program {
     /// The program of a saved plan, as the file commands it (its own tilt
     /// angles, even where the part changed), ending where the file says.
     pub fn of_file(part: &Part, pf: &PushFunction, file: &PlanFile, m: &Machine) -> Program {
-        let trace = replay_file(pf, file, &part.name, "", Some(&Fence::new(m, m.fence_len(part))));
+        let trace = replay_file(
+            pf,
+            file,
+            &part.name,
+            "",
+            Some(&Fence::new(m, m.fence_len(part))),
+        );
         Program::of_trace(&trace, rad(file.fin.orientation_deg), part, pf, m)
     }
 

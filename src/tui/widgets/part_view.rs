@@ -8,6 +8,7 @@ use ratatui::text::Line as TextLine;
 use ratatui::widgets::Block;
 use ratatui::widgets::canvas::{Canvas, Line, Points};
 
+use crate::plan::program::StepKind;
 use crate::tui::app::App;
 use crate::tui::scene::{PoseKind, Scene};
 use crate::tui::theme::{Theme, label};
@@ -61,28 +62,27 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
         );
         return;
     }
-    let title = format!(
+    let mut title = format!(
         " part: {} · fence {:+.1}° ",
         app.part.name,
         crate::angle::deg(scene.fence_angle) + 0.0
     );
+    // The belt's direction, where the title has room for it.
+    if title.chars().count() + 10 < area.width as usize {
+        title.push_str("· belt ↓ ");
+    }
     let canvas = Canvas::default()
         .block(Block::bordered().title(title))
         .marker(Marker::Braille)
         .x_bounds([x0, x1])
         .y_bounds([y0, y1])
         .paint(|ctx| {
-            // Belt: arrows pointing down (-y) along the top.
+            // Belt: arrows pointing down (-y) along the top (and in the title).
             let n_arrows = 5;
             for i in 0..n_arrows {
                 let x = x0 + (i as f64 + 0.5) * (x1 - x0) / n_arrows as f64;
                 ctx.print(x, y1 - 0.04 * (y1 - y0), TextLine::styled("↓", theme.dim()));
             }
-            ctx.print(
-                x0 + 0.01 * (x1 - x0),
-                y0 + 0.06 * (y1 - y0),
-                TextLine::styled("belt ↓", theme.dim()),
-            );
             // Fence and stops.
             let (_, nrm) = scene.fence_axes();
             let (a, bb) = scene.fence_ends();
@@ -99,6 +99,45 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
                 }
             }
             ctx.print(0.0, -0.25 * r, TextLine::styled("◦", theme.dim()));
+            // In a stage's catch: where its releases land, under the fence
+            // end they come closest to (the replay's reach).
+            let releasing = app
+                .steps()
+                .get(app.step)
+                .is_some_and(|s| s.kind == StepKind::Catch);
+            if releasing && let Some((_, l)) = app.current_stage().and_then(|s| s.worst_landing()) {
+                let end = if l.end == crate::mechanics::Stop::Left {
+                    a
+                } else {
+                    bb
+                };
+                // A text row below the fence's end.
+                let q = end - nrm * (2.0 * (y1 - y0) / inner_h);
+                let (text, style) = match l.miss {
+                    Some(crate::plan::reach::Miss::OffTheEnd { by_mm, .. }) => (
+                        format!("✗ lands {by_mm:.1} {} over", app.part.units),
+                        theme.error(),
+                    ),
+                    Some(_) => ("✗ release misses".to_string(), theme.error()),
+                    None if l.margin < 0.25 * r => (
+                        format!("! {:.1} {} to spare", l.margin, app.part.units),
+                        theme.warn(),
+                    ),
+                    None => (
+                        format!("{:.0} {} to spare", l.margin, app.part.units),
+                        ratatui::style::Style::default().fg(theme.dim()),
+                    ),
+                };
+                // Inwards from the end (the canvas clips beyond it): one
+                // character is about (x1 - x0) / (inner width) wide.
+                let cell = (x1 - x0) / inner_w;
+                let x = if l.end == crate::mechanics::Stop::Left {
+                    q.x
+                } else {
+                    q.x - cell * text.chars().count() as f64
+                };
+                ctx.print(x, q.y, TextLine::styled(text, style));
+            }
             ctx.layer();
             // The part in each possible orientation.
             let outline = &app.part.outline;

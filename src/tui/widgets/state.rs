@@ -246,6 +246,31 @@ fn rows(app: &App, theme: Theme, width: usize) -> Vec<Row> {
         for w in &st.warnings {
             v.push(row(format!("! {w}"), theme.warn(), None));
         }
+        // Where the release lands on the fence (the replay's reach).
+        if let Some((j, l)) = st.worst_landing() {
+            let from = format!("{:.1}°", app.stable_deg(app.pf.class_of(j)));
+            match l.miss {
+                Some(miss) => v.push(row(
+                    format!("✗ from {from} the part {miss}"),
+                    theme.error(),
+                    None,
+                )),
+                None => v.push(row(
+                    format!(
+                        "lands {:.1} {} clear of the {} end ({from})",
+                        l.margin,
+                        app.part.units,
+                        l.end.as_str()
+                    ),
+                    if l.margin < 0.25 * app.part.max_radius() {
+                        theme.warn()
+                    } else {
+                        Style::default()
+                    },
+                    None,
+                )),
+            }
+        }
         if let (Some(r), Some(all)) = (app.stage_pushes(), &app.pushes) {
             let top = crate::out::speed_band(r.least_belt_speed, r.top_belt_speed, &app.part.units);
             let belt = format!("{} {}/s", all.belt_speed, app.part.units);
