@@ -51,6 +51,49 @@ fn bfs(c: &mut Criterion) {
         });
     }
     g.finish();
+    // The same on orientations alone (no fence reach): what the reach costs.
+    let mut g = c.benchmark_group("bfs_shipped_free");
+    for name in ["right_triangle", "goldberg_quad", "octagon", "l_bracket"] {
+        let part =
+            onejoc::part::load_part(std::path::Path::new(&format!("parts/{name}.toml"))).unwrap();
+        let pf = PushFunction::from_part(&part).unwrap();
+        let opts = PlanOptions {
+            fence_reach: false,
+            ..PlanOptions::default()
+        };
+        g.bench_with_input(BenchmarkId::from_parameter(name), &pf, |b, pf| {
+            b.iter(|| plan_bfs(black_box(pf), &opts))
+        });
+    }
+    g.finish();
+    // The default planner (the most robust shortest plan), with and without.
+    let mut g = c.benchmark_group("plan_auto_reach");
+    for name in ["right_triangle", "octagon", "plate_dxf"] {
+        let part =
+            onejoc::part::load_part(std::path::Path::new(&format!("parts/{name}.toml"))).unwrap();
+        let pf = PushFunction::from_part(&part).unwrap();
+        for reach in [true, false] {
+            let opts = PlanOptions {
+                fence_reach: reach,
+                ..PlanOptions::default()
+            };
+            let id = format!("{name}/{}", if reach { "reach" } else { "free" });
+            g.bench_with_input(BenchmarkId::from_parameter(id), &pf, |b, pf| {
+                b.iter(|| onejoc::plan::plan_auto(black_box(pf), &opts))
+            });
+        }
+    }
+    g.finish();
+    // One release followed to its landing (the planner's inner check).
+    let part = onejoc::part::load_part(std::path::Path::new("parts/octagon.toml")).unwrap();
+    let pf = PushFunction::from_part(&part).unwrap();
+    let fence = onejoc::plan::reach::Fence::of(&onejoc::machine::Machine::default(), &pf);
+    let x = fence.at_stop(&pf, 0, onejoc::mechanics::Stop::Right);
+    for deg in [40.0f64, 150.0] {
+        c.bench_function(&format!("reach/landing_octagon_{deg}deg"), |b| {
+            b.iter(|| onejoc::plan::reach::landing(black_box(&pf), &fence, 0, x, deg.to_radians()))
+        });
+    }
     let part = onejoc::default_part();
     let pf = PushFunction::from_part(&part).unwrap();
     c.bench_function("replan/default_part_analyze_and_plan", |b| {

@@ -110,7 +110,10 @@ fn found(pf: &PushFunction, opts: &PlanOptions, nodes: &[Node], i: usize) -> Bfs
 /// smaller set's wider range has another midpoint, whose releases may not
 /// be clear), so the search first runs on orientations alone and keeps its
 /// plan when the fence can execute it (it is then a shortest one that
-/// can); otherwise it searches again with the reach and without dominance.
+/// can); otherwise it searches again with the reach and without dominance,
+/// up to [`EXACT_REACH_STATES`] states. Beyond that it answers with the
+/// pruned search's plan (one the fence can execute, not proven shortest:
+/// the plan says so in a note).
 pub fn plan_bfs(pf: &PushFunction, opts: &PlanOptions) -> BfsResult {
     if !opts.fence_reach {
         return bfs_with(pf, opts, true);
@@ -124,8 +127,61 @@ pub fn plan_bfs(pf: &PushFunction, opts: &PlanOptions) -> BfsResult {
             p.options = opts.clone();
             BfsResult::Found(p)
         }
-        BfsResult::Found(_) => bfs_with(pf, opts, false),
+        BfsResult::Found(_) => {
+            let exact = PlanOptions {
+                max_states: opts.max_states.min(EXACT_REACH_STATES),
+                ..opts.clone()
+            };
+            match bfs_with(pf, &exact, false) {
+                BfsResult::Limit { states } => match bfs_with(pf, opts, true) {
+                    BfsResult::Found(mut p) => {
+                        p.options = opts.clone();
+                        p.notes.push(format!(
+                            "a plan the fence can execute; a shorter one may exist (the exact search with the fence's reach stopped at {states} states)"
+                        ));
+                        BfsResult::Found(p)
+                    }
+                    BfsResult::Exhausted { states } => BfsResult::Limit { states },
+                    other => other,
+                },
+                other => other,
+            }
+        }
         other => other,
+    }
+}
+
+/// States the exact search with the fence's reach (no dominance) may
+/// visit before the pruned one answers instead.
+pub const EXACT_REACH_STATES: usize = 100_000;
+
+/// Whether a plan exists under `opts`, and its length, by a quick search
+/// that may miss one (with the reach: dominance pruning and at most
+/// `states` states): for suggesting what would work, never for a verdict.
+pub fn quick_length(pf: &PushFunction, opts: &PlanOptions, states: usize) -> Option<usize> {
+    quick_plan(pf, opts, states).map(|p| p.stages.len())
+}
+
+/// The plan [`quick_length`] finds.
+pub fn quick_plan(pf: &PushFunction, opts: &PlanOptions, states: usize) -> Option<Plan> {
+    let o = PlanOptions {
+        max_states: opts.max_states.min(states),
+        ..opts.clone()
+    };
+    if opts.fence_reach {
+        let free = PlanOptions {
+            fence_reach: false,
+            ..o.clone()
+        };
+        match bfs_with(pf, &free, true) {
+            BfsResult::Found(p) if super::reach::plan_ok(pf, &p, opts) => return Some(*p),
+            BfsResult::Found(_) => {}
+            _ => return None,
+        }
+    }
+    match bfs_with(pf, &o, true) {
+        BfsResult::Found(p) => Some(*p),
+        _ => None,
     }
 }
 

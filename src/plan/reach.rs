@@ -451,10 +451,13 @@ pub fn plan_ok(pf: &PushFunction, plan: &super::Plan, opts: &super::PlanOptions)
 /// would give one: a longer fence (the shortest that works, to 1 mm), a
 /// rolling pivot (the smallest radius of those tried), a slower belt, a
 /// narrower push range or minimum range 0. `plan_len` plans under other options.
+/// `proven`: the planner searched every plan (else a quick search found
+/// none, and the text says so).
 pub fn explain(
     pf: &PushFunction,
     opts: &super::PlanOptions,
     free_len: usize,
+    proven: bool,
     plan_len: impl Fn(&super::PlanOptions) -> Option<usize>,
 ) -> String {
     use super::PlanOptions;
@@ -552,10 +555,17 @@ pub fn explain(
             ways.push(format!("minimum range 0° ({})", super::stages_word(n)));
         }
     }
-    let what = format!(
-        "no plan this machine can execute: in every plan (the shortest on orientations alone has {}) some release lands the part off the {l:.0} mm fence, is met by the fence turning back, or leaves the part under it",
-        super::stages_word(free_len)
-    );
+    let what = if proven {
+        format!(
+            "no plan this machine can execute: in every plan (the shortest on orientations alone has {}) some release lands the part off the {l:.0} mm fence, is met by the fence turning back, or leaves the part under it",
+            super::stages_word(free_len)
+        )
+    } else {
+        format!(
+            "a quick search found no plan this machine can execute (in the shortest on orientations alone, {}, some release lands the part off the {l:.0} mm fence, is met by the fence turning back, or leaves the part under it; planning with those options searches them all)",
+            super::stages_word(free_len)
+        )
+    };
     if ways.is_empty() {
         format!(
             "{what}; no longer fence up to {:.0} mm, rolling pivot up to {:.0} mm or narrower push range helps",

@@ -76,6 +76,10 @@ pub fn plan_most_robust(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
     }
 }
 
+/// States each probe for a machine change may visit (a suggestion, not a
+/// verdict).
+const QUICK_STATES: usize = 20_000;
+
 /// Why no plan exists under `opts`, and what would work instead.
 pub fn explain_failure(pf: &PushFunction, opts: &PlanOptions) -> String {
     if opts.fence_reach {
@@ -84,8 +88,8 @@ pub fn explain_failure(pf: &PushFunction, opts: &PlanOptions) -> String {
             ..opts.clone()
         };
         if let Some(p) = backchain_or_bfs(pf, &free) {
-            return super::reach::explain(pf, opts, p.stages.len(), |o| {
-                backchain_or_bfs(pf, o).map(|p| p.stages.len())
+            return super::reach::explain(pf, opts, p.stages.len(), true, |o| {
+                bfs::quick_length(pf, o, QUICK_STATES)
             });
         }
     }
@@ -124,8 +128,8 @@ pub fn explain_failure(pf: &PushFunction, opts: &PlanOptions) -> String {
                 ..alt.clone()
             };
             if let Some(p) = backchain_or_bfs(pf, &free) {
-                let how = super::reach::explain(pf, alt, p.stages.len(), |o| {
-                    backchain_or_bfs(pf, o).map(|p| p.stages.len())
+                let how = super::reach::explain(pf, alt, p.stages.len(), false, |o| {
+                    bfs::quick_length(pf, o, QUICK_STATES)
                 });
                 return format!(
                     "{what}; a {}-stage plan exists {label} on orientations alone, but {how}",
@@ -154,14 +158,18 @@ pub fn explain_failure(pf: &PushFunction, opts: &PlanOptions) -> String {
     what
 }
 
-/// A plan under `opts` if one exists (backchaining for minimum range 0
-/// when its plan respects the options' reach, else the search).
+/// A plan under `opts` if one exists, for suggestions: backchaining for
+/// minimum range 0 when its plan respects the options' reach, else the
+/// search (with the reach: the quick search, which may miss one).
 fn backchain_or_bfs(pf: &PushFunction, opts: &PlanOptions) -> Option<Plan> {
     if opts.min_range_deg == 0.0
         && let Ok(p) = backchain::plan_backchain(pf, opts)
         && (!opts.fence_reach || super::reach::plan_ok(pf, &p, opts))
     {
         return Some(p);
+    }
+    if opts.fence_reach {
+        return bfs::quick_plan(pf, opts, QUICK_STATES);
     }
     match bfs::plan_bfs(pf, opts) {
         bfs::BfsResult::Found(p) => Some(*p),
