@@ -555,25 +555,33 @@ pub fn explain(
             ways.push(format!("minimum range 0° ({})", super::stages_word(n)));
         }
     }
-    let what = if proven {
+    let miss = format!(
+        "a release that lands the part off the {l:.0} mm fence, is met by the fence turning back, or leaves the part under it"
+    );
+    let why = if proven {
         format!(
-            "no plan this machine can execute: in every plan (the shortest on orientations alone has {}) some release lands the part off the {l:.0} mm fence, is met by the fence turning back, or leaves the part under it",
+            "on orientations alone the shortest plan has {}, but every plan has {miss}",
             super::stages_word(free_len)
         )
     } else {
         format!(
-            "a quick search found no plan this machine can execute (in the shortest on orientations alone, {}, some release lands the part off the {l:.0} mm fence, is met by the fence turning back, or leaves the part under it; planning with those options searches them all)",
+            "the shortest plan on orientations alone ({}) has {miss}",
             super::stages_word(free_len)
         )
     };
+    let head = if proven {
+        "no plan this machine can execute"
+    } else {
+        "a quick search found no plan this machine can execute (planning with those options searches them all)"
+    };
     if ways.is_empty() {
         format!(
-            "{what}; no longer fence up to {:.0} mm, rolling pivot up to {:.0} mm or narrower push range helps",
+            "{head}, and none with a fence up to {:.0} mm, a rolling pivot up to {:.0} mm, a slower belt or a narrower push range; {why}",
             l * 1.25f64.powi(12),
             4.0 * r
         )
     } else {
-        format!("{what}; a plan exists with {}", ways.join(", or with "))
+        format!("{head}; one exists with {}; {why}", ways.join(", or "))
     }
 }
 
