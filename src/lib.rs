@@ -8,6 +8,7 @@ pub mod angle;
 pub mod diag;
 pub mod files;
 pub mod geom;
+pub mod limits;
 pub mod machine;
 pub mod mechanics;
 pub mod out;

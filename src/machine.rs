@@ -84,6 +84,21 @@ impl Default for Machine {
 }
 
 impl Machine {
+    /// Check every number against the range a real machine can have
+    /// ([`crate::limits`]): the first one outside it.
+    pub fn validate(&self) -> Result<(), crate::limits::OutOfRange> {
+        use crate::limits as l;
+        l::BELT_SPEED.check(self.belt_speed)?;
+        l::PUSH_SPEED.check(self.push_speed_deg)?;
+        l::TILT_SPEED.check(self.tilt_speed_deg)?;
+        l::FENCE_LENGTH.check(self.fence_length)?;
+        if let Pivot::Rolling { radius } = self.pivot {
+            l::PIVOT_RADIUS.check(radius)?;
+        }
+        l::START_MARGIN.check(self.start_margin_deg)?;
+        l::START_HEIGHT.check(self.start_height)
+    }
+
     /// The fence length for `part`.
     pub fn fence_len(&self, part: &Part) -> f64 {
         if self.fence_length > 0.0 {

@@ -193,14 +193,16 @@ fn progress_bar(n: usize, long: bool) -> Option<indicatif::ProgressBar> {
 fn simulate_cmd(req: SimRequest) -> Result<(), Failure> {
     use onejoc::sim::trials::{self, Bench, Model};
     let noise = req.noise;
-    for (what, x) in [
-        ("--push-noise-deg", noise.push_deg),
-        ("--tilt-noise-deg", noise.tilt_deg),
-        ("--center-noise", noise.center_mm),
-        ("--center-disk", noise.center_disk_mm),
-    ] {
-        if !(x.is_finite() && x >= 0.0) {
-            return Err(msg(format!("{what} must be a number >= 0")));
+    {
+        use onejoc::limits as l;
+        for (lim, x) in [
+            (&l::PUSH_NOISE, noise.push_deg),
+            (&l::TILT_NOISE, noise.tilt_deg),
+            (&l::CENTER_NOISE, noise.center_mm),
+            (&l::CENTER_DISK, noise.center_disk_mm),
+            (&l::TRIALS, req.trials as f64),
+        ] {
+            lim.check(x).map_err(|e| msg(e.flag_text()))?;
         }
     }
     let model = match req.model {
@@ -287,6 +289,9 @@ fn experiment_cmd(
     json: bool,
 ) -> Result<(), Failure> {
     use onejoc::sim::physics::{Physics, check};
+    onejoc::limits::TRIALS
+        .check(trials as f64)
+        .map_err(|e| msg(e.flag_text()))?;
     for &mu in frictions {
         check(&Physics {
             fence_friction: mu,
@@ -434,13 +439,13 @@ fn write_trajectory(
     (dest, force): (&Path, bool),
     rate: f64,
 ) -> Result<(), Failure> {
-    if !(rate.is_finite() && rate > 0.0 && rate <= 10_000.0) {
-        return Err(msg("--sample-rate must be above 0 and at most 10000 Hz"));
-    }
+    onejoc::limits::SAMPLE_RATE
+        .check(rate)
+        .map_err(|e| msg(e.flag_text()))?;
     let program = FenceProgram::new(trace, part, pf, m);
     let rows = program.sample(rate).map_err(|n| {
         msg(format!(
-            "--sample-rate {rate} Hz over the plan's {:.0} s would make {n:.0} samples, more than {}: lower the rate",
+            "--sample-rate {rate} Hz over the plan's {:.0} s would make {n:.3e} samples, more than {}: lower the rate",
             program.total(),
             onejoc::plan::program::MAX_PROFILE_SAMPLES
         ))

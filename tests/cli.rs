@@ -894,14 +894,15 @@ fn on_a_short_fence_plan_reports_the_slowest_stable_belt_speed_too() {
 }
 
 #[test]
-fn the_top_belt_speed_scales_with_the_push_speed_down_to_tiny_ones() {
+fn the_top_belt_speed_scales_with_the_push_speed_down_to_the_slowest_fence() {
     // The stable-push analysis works in k = v / omega: the top belt speed
-    // is proportional to the push speed, and a very slow fence keeps a
-    // (very small) top speed rather than rounding to none.
+    // is proportional to the push speed, and the slowest fence a machine
+    // may have (0.01 °/s) keeps a small top speed rather than rounding to
+    // none. Slower ones are refused (issue 16: 1e-9 °/s once made an
+    // export allocate petabytes).
     let top = |push: &str| -> (f64, String) {
-        // On orientations alone: at 1e-9 °/s the returning fence could
-        // never leave the part, so no plan has a release this machine can
-        // make.
+        // On orientations alone: at 0.01 °/s the returning fence cannot
+        // leave the part on a 20 mm/s belt.
         let a = [
             "plan",
             "parts/right_triangle.toml",
@@ -920,12 +921,29 @@ fn the_top_belt_speed_scales_with_the_push_speed_down_to_tiny_ones() {
         (v["stable_push"]["top_belt_speed"].as_f64().unwrap(), line)
     };
     let (t30, _) = top("30");
-    let (tiny, line) = top("1e-9");
+    let (slow, line) = top("0.01");
     assert!(
-        tiny > 0.0 && (tiny / t30 - 1e-9 / 30.0).abs() < 1e-5 * 1e-9 / 30.0,
-        "{tiny} {t30}"
+        slow > 0.0 && (slow / t30 - 0.01 / 30.0).abs() < 1e-5 * 0.01 / 30.0,
+        "{slow} {t30}"
     );
-    assert!(line.contains("e-10 mm/s"), "{line}");
+    assert!(line.contains("1.38e-3 mm/s"), "{line}");
+    for bad in ["1e-9", "0", "-1", "nan", "1e9"] {
+        let out = onejoc()
+            .args([
+                "plan",
+                "parts/right_triangle.toml",
+                &format!("--push-speed={bad}"),
+            ])
+            .args(["--trajectory", "/tmp/onejoc-never.csv", "--force"])
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1), "{bad}");
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            e.contains("the push speed must be from 0.01 to 3600 °/s"),
+            "{bad}: {e}"
+        );
+    }
 }
 
 #[test]
@@ -1210,4 +1228,75 @@ fn the_experiment_prints_the_papers_table() {
     assert_eq!(cells.len(), 2);
     assert_eq!(cells[0]["report"]["trials"], 2);
     assert_eq!(v["plans"][0]["paper"], serde_json::json!([20, 20]));
+}
+
+/// Issue 16's cases: each one failed before (an abort, a NaN accepted, a
+/// negative fence taken).
+#[test]
+fn hostile_flags_and_plan_values_are_clear_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    // Two flags once aborted with a petabyte allocation.
+    for flags in [
+        vec!["--push-speed", "1e-9"],
+        vec!["--belt-speed", "1e-300"],
+        vec!["--belt-speed", "1e300"],
+        vec!["--fence-length=-50"],
+    ] {
+        let out = onejoc()
+            .args(["plan", "parts/right_triangle.toml"])
+            .args(&flags)
+            .arg("--trajectory")
+            .arg(dir.path().join("t.csv"))
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1), "{flags:?}");
+        let e = String::from_utf8_lossy(&out.stderr);
+        assert!(e.contains("must be from"), "{flags:?}: {e}");
+        assert!(!dir.path().join("t.csv").exists());
+    }
+    // A saved plan with push_deg = nan, or a negative fence: every
+    // command that reads it says where and what (it was simulated, drawn
+    // and exported as "push NaN°").
+    let text = std::fs::read_to_string("plans/right_triangle.toml").unwrap();
+    let abs = std::fs::canonicalize("parts/right_triangle.toml").unwrap();
+    let text = text.replace(
+        "part = \"../parts/right_triangle.toml\"",
+        &format!("part = {:?}", abs.display().to_string()),
+    );
+    let nan = text.replacen("push_deg = 70.453070557", "push_deg = nan", 1);
+    let neg = text.replace("fence_length = 0.0", "fence_length = -50.0");
+    for (bad, line, says) in [
+        (&nan, "push_deg = nan", "push_deg = NaN: a push is"),
+        (
+            &neg,
+            "fence_length = -50.0",
+            "fence_length = -50: the fence length",
+        ),
+    ] {
+        assert_ne!(bad, &text);
+        let p = dir.path().join("p.toml");
+        std::fs::write(&p, bad).unwrap();
+        let line_no = bad.lines().position(|l| l == line).unwrap() + 1;
+        let out_dir = dir.path().join("export");
+        for cmd in [
+            vec!["check"],
+            vec!["simulate", "--trials", "10", "--plan"],
+            vec!["render", "--plan"],
+        ] {
+            let out = onejoc().args(&cmd).arg(&p).output().unwrap();
+            assert_eq!(out.status.code(), Some(1), "{cmd:?}");
+            let e = String::from_utf8_lossy(&out.stderr);
+            assert!(e.contains(says), "{cmd:?}: {e}");
+            assert!(e.contains(&format!("p.toml:{line_no}:")), "{cmd:?}: {e}");
+        }
+        let out = onejoc()
+            .args(["export", "--plan"])
+            .arg(&p)
+            .arg("--out")
+            .arg(&out_dir)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(1));
+        assert!(!out_dir.exists());
+    }
 }

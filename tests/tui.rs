@@ -817,3 +817,28 @@ fn the_part_view_draws_the_simulators_motion() {
         }
     }
 }
+
+#[test]
+fn a_reloaded_plan_goes_through_the_same_validation_and_the_last_good_one_stays() {
+    // Issue 16: a reloaded fence_length = -50 was taken silently (and the
+    // push view then spent seconds on it); `render --plan` rejected it.
+    let mut a = open(saved_init("plans/right_triangle.toml", None)).unwrap();
+    let good = a.saved.as_ref().unwrap().file.clone();
+    let text = std::fs::read_to_string("plans/right_triangle.toml").unwrap();
+    let bad = text.replace("fence_length = 0.0", "fence_length = -50.0");
+    assert_ne!(bad, text);
+    send(
+        &mut a,
+        Msg::PlanText {
+            text: bad,
+            at: "12:00:00".into(),
+        },
+    );
+    let e = a.error.clone().expect("the bad value is reported");
+    assert!(
+        e.contains("fence_length = -50: the fence length must be from 1 to 100000 mm"),
+        "{e}"
+    );
+    assert_eq!(a.saved.as_ref().unwrap().file, good);
+    assert_eq!(a.opts.machine.fence_length, 0.0);
+}

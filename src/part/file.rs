@@ -81,6 +81,21 @@ pub fn parse_part(path: &str, text: &str, default_name: &str) -> Result<Part, Pa
         )),
     };
     let mut verts: Vec<[f64; 2]> = Vec::with_capacity(file.vertices.get_ref().len());
+    let count = file.vertices.get_ref().len()
+        + file
+            .holes
+            .as_ref()
+            .map_or(0, |hs| hs.get_ref().iter().map(|h| h.get_ref().len()).sum());
+    if count > crate::limits::MAX_VERTICES {
+        return Err(err(
+            Some(file.vertices.span()),
+            format!(
+                "{count} vertices: a part has at most {} (outline and holes together)",
+                crate::limits::MAX_VERTICES
+            ),
+            "simplify the outline (import with a coarser --tolerance)",
+        ));
+    }
     for (i, v) in file.vertices.get_ref().iter().enumerate() {
         verts.push(pair(v, &format!("vertex {i}"))?);
     }

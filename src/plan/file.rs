@@ -144,6 +144,167 @@ impl PlanFile {
 /// Parse the text of a plan file read from `path` (used in messages), with
 /// the line, column and a fix for every error.
 pub fn parse_plan(path: &str, text: &str) -> Result<PlanFile, FileError> {
+    let file = parse_toml(path, text)?;
+    // Every number in range (the same checks as the command line's flags).
+    if let Err(bad) = file.validate() {
+        return Err(FileError::new(
+            path,
+            text,
+            locate(text, &bad.key),
+            bad.message,
+            bad.help,
+        ));
+    }
+    Ok(file)
+}
+
+/// A saved plan's number out of its range: where (a dotted key, array
+/// items by index) and what to fix.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BadValue {
+    /// `options.machine.belt_speed`, `stages.0.push_deg`.
+    pub key: String,
+    /// What is wrong.
+    pub message: String,
+    /// How to fix it.
+    pub help: &'static str,
+}
+
+impl PlanFile {
+    /// Check every number of the plan: its options (with the machine's
+    /// ranges, [`crate::limits`]), each stage's push, range, tilt and
+    /// orientations, the end.
+    pub fn validate(&self) -> Result<(), BadValue> {
+        use super::options::OptionsError as E;
+        let bad = |key: &str, message: String, help: &'static str| BadValue {
+            key: key.to_string(),
+            message,
+            help,
+        };
+        const FIX: &str = "write the plan again with onejoc plan PART --out, or fix the value";
+        if let Err(e) = self.options.validate() {
+            let key = match &e {
+                E::BadRange { .. } => "options.push_range_deg",
+                E::BadMinRange(_) => "options.min_range_deg",
+                E::BadTiltCap(_) => "options.tilt_cap_deg",
+                E::BadCenterRadius(_) => "options.center_radius",
+                E::OutOfRange(o) => o.limit.key,
+            };
+            let message = match &e {
+                E::OutOfRange(o) => o.key_text(),
+                other => other.to_string(),
+            };
+            return Err(bad(key, message, FIX));
+        }
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        for (k, s) in self.stages.iter().enumerate() {
+            let key = |f: &str| format!("stages.{k}.{f}");
+            if !(s.push_deg.is_finite() && s.push_deg.abs() <= 180.0) {
+                return Err(bad(
+                    &key("push_deg"),
+                    format!(
+                        "stage {}: push_deg = {}: a push is a number of degrees from -180 to 180",
+                        k + 1,
+                        s.push_deg
+                    ),
+                    FIX,
+                ));
+            }
+            if !(finite(&s.range_deg) && s.range_deg[0] <= s.range_deg[1]) {
+                return Err(bad(
+                    &key("range_deg"),
+                    format!(
+                        "stage {}: range_deg = {:?}: a range is two finite angles, the smaller first",
+                        k + 1,
+                        s.range_deg
+                    ),
+                    FIX,
+                ));
+            }
+            if !(s.tilt_deg.is_finite() && (0.0..90.0).contains(&s.tilt_deg)) {
+                return Err(bad(
+                    &key("tilt_deg"),
+                    format!(
+                        "stage {}: tilt_deg = {}: a tilt is from 0 to below 90 degrees",
+                        k + 1,
+                        s.tilt_deg
+                    ),
+                    FIX,
+                ));
+            }
+            for (f, v) in [("before_deg", &s.before_deg), ("after_deg", &s.after_deg)] {
+                if !finite(v) {
+                    return Err(bad(
+                        &key(f),
+                        format!("stage {}: {f} holds a number that is not finite", k + 1),
+                        FIX,
+                    ));
+                }
+            }
+        }
+        let f = &self.fin;
+        if !f.orientation_deg.is_finite() {
+            return Err(bad(
+                "final.orientation_deg",
+                format!(
+                    "final orientation_deg = {}: an orientation is a finite angle",
+                    f.orientation_deg
+                ),
+                FIX,
+            ));
+        }
+        if !(f.tilt_deg.is_finite() && (0.0..90.0).contains(&f.tilt_deg)) {
+            return Err(bad(
+                "final.tilt_deg",
+                format!(
+                    "final tilt_deg = {}: a tilt is from 0 to below 90 degrees",
+                    f.tilt_deg
+                ),
+                FIX,
+            ));
+        }
+        if let Some(r) = self.reach_margin_mm
+            && !r.is_finite()
+        {
+            return Err(bad(
+                "reach_margin_mm",
+                format!("reach_margin_mm = {r}: a margin is a finite length"),
+                FIX,
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The span of the value at dotted `key` in TOML `text` (array items by
+/// index), if it is there.
+fn locate(text: &str, key: &str) -> Option<std::ops::Range<usize>> {
+    use toml::de::{DeTable, DeValue};
+    fn walk<'a>(
+        v: &'a toml::Spanned<DeValue<'a>>,
+        mut parts: std::str::Split<'_, char>,
+    ) -> Option<std::ops::Range<usize>> {
+        let Some(p) = parts.next() else {
+            return Some(v.span());
+        };
+        match v.get_ref() {
+            DeValue::Table(t) => walk(t.iter().find(|(n, _)| n.get_ref().as_ref() == p)?.1, parts),
+            DeValue::Array(a) => walk(a.get(p.parse::<usize>().ok()?)?, parts),
+            _ => None,
+        }
+    }
+    let doc = DeTable::parse(text).ok()?;
+    let mut parts = key.split('.');
+    let first = parts.next()?;
+    let v = doc
+        .get_ref()
+        .iter()
+        .find(|(n, _)| n.get_ref().as_ref() == first)?
+        .1;
+    walk(v, parts)
+}
+
+fn parse_toml(path: &str, text: &str) -> Result<PlanFile, FileError> {
     PlanFile::from_toml(text).map_err(|e| {
         let msg = e.message().trim().to_string();
         let help = if looks_like_a_part(text) {

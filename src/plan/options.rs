@@ -119,11 +119,10 @@ pub enum OptionsError {
     /// The center radius is negative or not a number.
     #[error("center radius {0} must be a length >= 0")]
     BadCenterRadius(f64),
-    /// A machine speed or length is not a positive number.
-    #[error(
-        "belt, push and tilt speeds and the pivot radius must be positive numbers, the fence length positive (or 0 for the default)"
-    )]
-    BadMachine,
+    /// A machine's number (or the state bound, or the center radius) is
+    /// outside the range a real machine has.
+    #[error("{}", .0.flag_text())]
+    OutOfRange(crate::limits::OutOfRange),
 }
 
 impl PlanOptions {
@@ -153,21 +152,13 @@ impl PlanOptions {
         if !(self.center_radius.is_finite() && self.center_radius >= 0.0) {
             return Err(OptionsError::BadCenterRadius(self.center_radius));
         }
-        let mc = &self.machine;
-        let positive = |x: f64| x.is_finite() && x > 0.0;
-        let pivot_ok = match mc.pivot {
-            crate::machine::Pivot::Fixed => true,
-            crate::machine::Pivot::Rolling { radius } => positive(radius),
-        };
-        if !(positive(mc.belt_speed)
-            && positive(mc.push_speed_deg)
-            && positive(mc.tilt_speed_deg)
-            && mc.fence_length.is_finite()
-            && mc.fence_length >= 0.0
-            && pivot_ok)
-        {
-            return Err(OptionsError::BadMachine);
-        }
+        crate::limits::CENTER_RADIUS
+            .check(self.center_radius)
+            .map_err(OptionsError::OutOfRange)?;
+        crate::limits::MAX_STATES
+            .check(self.max_states as f64)
+            .map_err(OptionsError::OutOfRange)?;
+        self.machine.validate().map_err(OptionsError::OutOfRange)?;
         Ok(())
     }
 
