@@ -284,3 +284,33 @@ mod tests {
         );
     }
 }
+
+#[cfg(test)]
+mod readme {
+    use super::*;
+
+    #[test]
+    fn the_readme_gives_every_range() {
+        let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))
+            .unwrap();
+        for l in [
+            &BELT_SPEED,
+            &PUSH_SPEED,
+            &TILT_SPEED,
+            &FENCE_LENGTH,
+            &PIVOT_RADIUS,
+            &START_MARGIN,
+            &START_HEIGHT,
+            &CENTER_RADIUS,
+            &MAX_STATES,
+            &TRIALS,
+            &PUSH_NOISE,
+            &TILT_NOISE,
+            &CENTER_NOISE,
+        ] {
+            let r = l.range_text();
+            assert!(readme.contains(&r), "README lacks {} {r}", l.what);
+        }
+        assert!(readme.contains(&SAMPLE_RATE.range_text()));
+    }
+}

@@ -220,7 +220,12 @@ fn run(args: &[String], what: &str) {
         .unwrap();
     let code = out.status.code();
     let stderr = String::from_utf8_lossy(&out.stderr);
-    let ok = matches!(code, Some(0..=3)) && (code == Some(0) || !stderr.trim().is_empty());
+    // 3 is `check`'s "no longer orients", said on stdout.
+    let said = match code {
+        Some(3) => !out.stdout.is_empty(),
+        _ => !stderr.trim().is_empty(),
+    };
+    let ok = matches!(code, Some(0..=3)) && (code == Some(0) || said);
     if !ok {
         let p = keep_failure("args.args", args.join("\n").as_bytes());
         panic!(
@@ -432,6 +437,7 @@ fn the_kept_regression_cases_still_pass() {
         let p = e.path();
         let bytes = std::fs::read(&p).unwrap();
         match p.extension().and_then(|e| e.to_str()) {
+            Some("md") => {}
             Some("args") => {
                 let args: Vec<String> = String::from_utf8_lossy(&bytes)
                     .lines()

@@ -469,7 +469,8 @@ pub fn sample_area(
         let n = ring.len();
         for i in 0..n {
             let (a, b) = (ring[i], ring[(i + 1) % n]);
-            let steps = ((b - a).norm() / h).ceil().max(1.0) as usize;
+            // (Bounded: a sliver's spacing is tiny beside its edges.)
+            let steps = ((b - a).norm() / h).ceil().clamp(1.0, 4096.0) as usize;
             for s in 0..steps {
                 pts.push(a + (b - a) * (s as f64 / steps as f64));
             }

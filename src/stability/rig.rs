@@ -58,7 +58,10 @@ impl Rig {
 /// The fence angles a push of `push` radians is checked at: from 0 to the
 /// push, inclusive.
 pub fn push_angles(push: f64) -> Vec<f64> {
-    let n = ((crate::angle::deg(push.abs()) * SAMPLES_PER_DEG).ceil() as usize).max(MIN_SAMPLES);
+    // (Bounded: a noisy push is a few turns at most.)
+    let n = ((crate::angle::deg(push.abs()) * SAMPLES_PER_DEG).ceil())
+        .clamp(0.0, 720.0 * SAMPLES_PER_DEG) as usize;
+    let n = n.max(MIN_SAMPLES);
     (0..=n).map(|i| push * i as f64 / n as f64).collect()
 }
 

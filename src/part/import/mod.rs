@@ -400,6 +400,31 @@ fn push_poly(
     }
 }
 
+/// Read a DXF drawing. The `dxf` crate panics on some malformed header
+/// values (a date out of chrono's range, found by the fuzzer): that is a
+/// file it cannot read, not a crash, so the panic is caught (its default
+/// message silenced) and reported like any other unreadable file.
+fn load_dxf(bytes: &[u8]) -> Result<dxf::Drawing, String> {
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let r = std::panic::catch_unwind(|| dxf::Drawing::load(&mut std::io::Cursor::new(bytes)));
+    std::panic::set_hook(hook);
+    match r {
+        Ok(Ok(d)) => Ok(d),
+        Ok(Err(e)) => Err(format!("not a readable DXF file: {e}")),
+        Err(p) => {
+            let why = p
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| p.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "a value it cannot represent".into());
+            Err(format!(
+                "not a readable DXF file: the DXF reader failed on it ({why}); re-export it from the CAD program"
+            ))
+        }
+    }
+}
+
 /// Import a DXF drawing: `LWPOLYLINE`, `POLYLINE` (with bulges), `CIRCLE`,
 /// and chains of `LINE` and `ARC` joined end to end. Units from `$INSUNITS`
 /// (unitless is taken as mm).
@@ -410,8 +435,7 @@ pub fn import_dxf(
     layer: Option<&str>,
 ) -> Result<Imported, String> {
     use dxf::entities::EntityType;
-    let drawing = dxf::Drawing::load(&mut std::io::Cursor::new(bytes))
-        .map_err(|e| format!("not a readable DXF file: {e}"))?;
+    let drawing = load_dxf(bytes)?;
     let unit = match drawing.header.default_drawing_units {
         dxf::enums::Units::Inches => 25.4,
         dxf::enums::Units::Feet => 304.8,

@@ -40,7 +40,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
             let (a, b) = (s - st.range.1, s - st.range.0);
             let steps = ((b - a) / std::f64::consts::TAU * inner as f64)
                 .ceil()
-                .max(1.0) as usize;
+                .clamp(1.0, inner as f64 + 1.0) as usize;
             for k in 0..=steps {
                 let x = a + (b - a) * k as f64 / steps as f64;
                 let cell = diagram_cell(x, width) + 1;
