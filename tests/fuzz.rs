@@ -445,6 +445,20 @@ fn the_kept_regression_cases_still_pass() {
                     .collect();
                 run(&args, &p.display().to_string());
             }
+            Some("dxf" | "svg") => {
+                read_all_ways(&p.display().to_string(), &bytes);
+                let out = std::env::temp_dir().join("onejoc-fuzz-import.toml");
+                run(
+                    &[
+                        "import".into(),
+                        p.display().to_string(),
+                        "-o".into(),
+                        out.display().to_string(),
+                        "--force".into(),
+                    ],
+                    &p.display().to_string(),
+                );
+            }
             _ => read_all_ways(&p.display().to_string(), &bytes),
         }
     }
