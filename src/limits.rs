@@ -291,8 +291,8 @@ mod readme {
 
     #[test]
     fn the_readme_gives_every_range() {
-        let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"))
-            .unwrap();
+        let readme =
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
         for l in [
             &BELT_SPEED,
             &PUSH_SPEED,

@@ -34,11 +34,21 @@ fn survives_kills(args: impl Fn(&Path) -> Vec<String>, kills: u32) {
     std::fs::create_dir_all(&target).unwrap();
     let t0 = Instant::now();
     let st = Command::new(bin).args(args(&reference)).output().unwrap();
-    assert!(st.status.success(), "{}", String::from_utf8_lossy(&st.stderr));
+    assert!(
+        st.status.success(),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
     let whole = t0.elapsed();
     let want = files_in(&reference);
     assert!(!want.is_empty());
-    assert!(Command::new(bin).args(args(&target)).status().unwrap().success());
+    assert!(
+        Command::new(bin)
+            .args(args(&target))
+            .status()
+            .unwrap()
+            .success()
+    );
     let mut killed = 0;
     for k in 0..kills {
         let at = whole.mul_f64(1.2 * f64::from(k) / f64::from(kills));

@@ -616,6 +616,19 @@ fn readme_lists_every_key_binding() {
     }
 }
 
+/// `frame` is what `file` holds, and the README shows it.
+fn frame_is_shown(readme: &str, file: &str, frame: &str) {
+    assert_eq!(
+        frame,
+        std::fs::read_to_string(file).unwrap(),
+        "{file} is stale: regenerate with tools/update_frames.sh"
+    );
+    assert!(
+        readme.contains(frame.trim_end()),
+        "README does not show {file}"
+    );
+}
+
 #[test]
 fn readme_frames_are_what_render_draws() {
     let readme = std::fs::read_to_string("README.md").unwrap();
@@ -634,15 +647,7 @@ fn readme_frames_are_what_render_draws() {
             },
         )
         .unwrap();
-        assert_eq!(
-            frame,
-            std::fs::read_to_string(file).unwrap(),
-            "{file} is stale"
-        );
-        assert!(
-            readme.contains(frame.trim_end()),
-            "README does not show {file}"
-        );
+        frame_is_shown(&readme, file, &frame);
     }
     for (file, i, step, view) in [
         (
@@ -669,15 +674,7 @@ fn readme_frames_are_what_render_draws() {
             },
         )
         .unwrap();
-        let saved = std::fs::read_to_string(file).unwrap();
-        assert_eq!(
-            frame, saved,
-            "{file} is stale: regenerate with tools/update_frames.sh"
-        );
-        assert!(
-            readme.contains(frame.trim_end()),
-            "README does not show {file}"
-        );
+        frame_is_shown(&readme, file, &frame);
     }
     // A physics trial over the plan's prediction, mid-tilt where it turns.
     let mut i = saved_init("plans/octagon.toml", None);
@@ -693,15 +690,7 @@ fn readme_frames_are_what_render_draws() {
     )
     .unwrap();
     let file = "assets/trial_octagon_step8.txt";
-    assert_eq!(
-        frame,
-        std::fs::read_to_string(file).unwrap(),
-        "{file} is stale: regenerate with tools/update_frames.sh"
-    );
-    assert!(
-        readme.contains(frame.trim_end()),
-        "README does not show {file}"
-    );
+    frame_is_shown(&readme, file, &frame);
     assert!(frame.contains("≠ step 8: stage 3: turned"), "{frame}");
     // The fence's reach: the half turn's 155° push on a fixed pivot lands
     // over the left end (marked in the part view and the state panel); on
@@ -735,15 +724,7 @@ fn readme_frames_are_what_render_draws() {
             },
         )
         .unwrap();
-        assert_eq!(
-            frame,
-            std::fs::read_to_string(file).unwrap(),
-            "{file} is stale: regenerate with tools/update_frames.sh"
-        );
-        assert!(
-            readme.contains(frame.trim_end()),
-            "README does not show {file}"
-        );
+        frame_is_shown(&readme, file, &frame);
         assert!(frame.contains(mark), "{frame}");
         assert!(frame.contains("push +155.00°"), "{frame}");
     }
