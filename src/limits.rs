@@ -253,6 +253,20 @@ pub static CENTER_DISK: Limit = limit(
     "mm",
 );
 
+/// A fence the part fits on: longer than the part is wide (its largest
+/// radius `r` both ways from its center), so that a part can arrive on it
+/// at all (the starts are `[-l/2 + r, l/2 - r]`).
+pub fn fence_fits(m: &crate::machine::Machine, r: f64) -> Result<(), String> {
+    if m.fence_length > 0.0 && m.fence_length <= 2.0 * r {
+        return Err(format!(
+            "--fence-length {}: the fence must be longer than the part is wide ({:.1} mm, twice its largest radius)",
+            num(m.fence_length),
+            2.0 * r
+        ));
+    }
+    Ok(())
+}
+
 /// Most vertices a part (outline and holes together) may have.
 pub const MAX_VERTICES: usize = 1_000_000;
 

@@ -102,6 +102,7 @@ fn run_planner(
     which: PlannerArg,
 ) -> Result<PlanOutcome, Failure> {
     opts.validate().map_err(|e| msg(e.to_string()))?;
+    onejoc::limits::fence_fits(&opts.machine, onejoc::plan::reach::max_radius(pf)).map_err(msg)?;
     let backchain = || match backchain::plan_backchain(pf, opts) {
         Ok(p) if !opts.fence_reach || onejoc::plan::reach::plan_ok(pf, &p, opts) => {
             PlanOutcome::Plan(p)
@@ -229,6 +230,7 @@ fn simulate_cmd(req: SimRequest) -> Result<(), Failure> {
         Some(f) => {
             let opts = args.over_saved(&f.options);
             opts.validate().map_err(|e| msg(e.to_string()))?;
+            onejoc::limits::fence_fits(&opts.machine, part.max_radius()).map_err(msg)?;
             (Program::of_file(&part, &pf, f, &opts.machine), opts.machine)
         }
         None => {
@@ -625,6 +627,7 @@ fn dashboard_init(
         None => args.options_for(&part),
     };
     opts.validate().map_err(|e| msg(e.to_string()))?;
+    onejoc::limits::fence_fits(&opts.machine, part.max_radius()).map_err(msg)?;
     Ok(Init {
         part,
         part_path,

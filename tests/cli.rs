@@ -1254,6 +1254,21 @@ fn hostile_flags_and_plan_values_are_clear_errors() {
         assert!(e.contains("must be from"), "{flags:?}: {e}");
         assert!(!dir.path().join("t.csv").exists());
     }
+    // A fence shorter than the part: no part can arrive on it.
+    let out = onejoc()
+        .args([
+            "simulate",
+            "parts/right_triangle.toml",
+            "--fence-length",
+            "50",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        String::from_utf8_lossy(&out.stderr)
+            .contains("the fence must be longer than the part is wide (82.5 mm")
+    );
     // A saved plan with push_deg = nan, or a negative fence: every
     // command that reads it says where and what (it was simulated, drawn
     // and exported as "push NaN°").
