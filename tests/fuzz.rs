@@ -7,7 +7,7 @@
 //! `cargo test --test fuzz` runs a fast, fixed set (seeded, under a minute
 //! in the debug profile). `ONEJOC_FUZZ=SECONDS cargo test --release --test
 //! fuzz -- --nocapture` keeps drawing new cases (from the clock's seed,
-//! printed) for that long. A case that fails is written to
+//! printed; `ONEJOC_FUZZ_SEED` replays one) for that long. A case that fails is written to
 //! `target/fuzz-failures/`; keep it as a regression in `tests/fuzz_cases/`
 //! (every file there is run every time, by its extension: `.toml` part or
 //! plan, `.svg`, `.dxf`, `.args` a command line).
@@ -27,6 +27,12 @@ fn long_secs() -> u64 {
 }
 
 fn seed() -> u64 {
+    if let Some(s) = std::env::var("ONEJOC_FUZZ_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+    {
+        return s;
+    }
     if long_secs() > 0 {
         let s = std::time::SystemTime::now()
             .duration_since(std::time::UNIX_EPOCH)
@@ -205,6 +211,12 @@ fn keep_failure(name: &str, bytes: &[u8]) -> PathBuf {
 /// Run the binary with `args` under a time bound and a memory bound (4 GiB
 /// of address space); check how it ended.
 fn run(args: &[String], what: &str) {
+    run_on(args, what, None);
+}
+
+/// [`run`], keeping `input` (the mutated file the command reads) beside
+/// the command line when it fails.
+fn run_on(args: &[String], what: &str, input: Option<&Path>) {
     let bin = env!("CARGO_BIN_EXE_onejoc");
     let start = Instant::now();
     let mut cmd = Command::new("sh");
@@ -227,6 +239,17 @@ fn run(args: &[String], what: &str) {
     };
     let ok = matches!(code, Some(0..=3)) && (code == Some(0) || said);
     if !ok {
+        let mut args = args.to_vec();
+        if let Some(f) = input
+            && let Ok(b) = std::fs::read(f)
+        {
+            let kept = keep_failure(&f.display().to_string(), &b);
+            for a in &mut args {
+                if Path::new(a.as_str()) == f {
+                    *a = kept.display().to_string();
+                }
+            }
+        }
         let p = keep_failure("args.args", args.join("\n").as_bytes());
         panic!(
             "{what}: onejoc {} ended with {code:?} after {:.1} s (kept in {}): {stderr}",
@@ -331,7 +354,7 @@ fn every_subcommand_survives_mutated_files() {
             let k = (g.next_f64() * cmds.len() as f64) as usize % cmds.len();
             for (i, c) in cmds.iter().enumerate() {
                 if long_secs() > 0 || i == k {
-                    run(c, &format!("mutated {}", p.display()));
+                    run_on(c, &format!("mutated {}", p.display()), Some(&target));
                     runs += 1;
                 }
             }

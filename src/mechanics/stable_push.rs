@@ -483,6 +483,10 @@ pub fn sample_area(
         x1 = x1.max(p.x);
         y1 = y1.max(p.y);
     }
+    // The interior grid over the bounding box: at most a million cells (a
+    // sliver at an angle has a box far larger than its area; the fuzzer
+    // found one that hung here).
+    let h = h.max(((x1 - x0) * (y1 - y0) / 1e6).sqrt());
     let mut y = y0 + h / 2.0;
     while y < y1 {
         let mut x = x0 + h / 2.0;

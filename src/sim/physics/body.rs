@@ -205,8 +205,8 @@ fn grid_cells(part: &Part, n: usize) -> Vec<Point2<f64>> {
     let mut h = (area / n as f64).sqrt();
     for _ in 0..8 {
         // (Bounded: a sliver's cells would otherwise number in millions.)
-        let nx = ((x1 - x0) / h).round().clamp(1.0, 4096.0) as usize;
-        let ny = ((y1 - y0) / h).round().clamp(1.0, 4096.0) as usize;
+        let nx = ((x1 - x0) / h).round().clamp(1.0, 1024.0) as usize;
+        let ny = ((y1 - y0) / h).round().clamp(1.0, 1024.0) as usize;
         let (hx, hy) = ((x1 - x0) / nx as f64, (y1 - y0) / ny as f64);
         let mut pts = Vec::new();
         for j in 0..ny {
