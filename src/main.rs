@@ -379,7 +379,10 @@ fn export_cmd(
     let (saved, part, pf, digest) = part_and_plan(part_arg, plan_arg, "export")?;
     let (trace, machine) = match &saved {
         Some(f) => {
-            let machine = args.over_saved(&f.options).machine;
+            let opts = args.over_saved(&f.options);
+            opts.validate().map_err(|e| msg(e.to_string()))?;
+            onejoc::limits::fence_fits(&opts.machine, part.max_radius()).map_err(msg)?;
+            let machine = opts.machine;
             let fence = onejoc::plan::reach::Fence::new(&machine, machine.fence_len(&part));
             (
                 Some(replay_file(&pf, f, &part.name, &digest, Some(&fence))),
