@@ -134,12 +134,7 @@ fn near_pure_translation_the_physics_turns_the_part_as_the_exact_limit_surface_d
     use onejoc::sim::physics::world::{FenceShape, State, World};
     use parry2d_f64::math::{Pose, Vector};
     let n = 40;
-    let v: Vec<[f64; 2]> = (0..n)
-        .map(|i| {
-            let a = i as f64 * std::f64::consts::TAU / n as f64;
-            [30.0 * a.cos(), 30.0 * a.sin()]
-        })
-        .collect();
+    let v = onejoc::part::samples::jittered_ngon(n, 30.0, 0.0, 0); // a regular n-gon
     let part = Part::new("disk", &v, None).unwrap();
     let pf = PushFunction::from_part(&part).unwrap();
     let body = Body::of(&part, &pf).unwrap();

@@ -303,12 +303,7 @@ mod tests {
     #[test]
     fn rho_c_of_a_disk_is_two_thirds_of_its_radius() {
         let n = 2000;
-        let v: Vec<[f64; 2]> = (0..n)
-            .map(|i| {
-                let a = i as f64 * std::f64::consts::TAU / n as f64;
-                [30.0 * a.cos(), 30.0 * a.sin()]
-            })
-            .collect();
+        let v = crate::part::samples::jittered_ngon(n, 30.0, 0.0, 0); // a regular n-gon
         let part = Part::new("disk", &v, None).unwrap();
         assert!((rho_c(&part) - 20.0).abs() < 1e-3, "{}", rho_c(&part));
     }
