@@ -202,18 +202,42 @@ pub enum Command {
         #[command(flatten)]
         opts: PlanArgs,
     },
-    /// Import a part from a CAD outline (SVG or DXF): the largest closed
-    /// outline is the part, closed outlines inside it are holes.
+    /// Import a part from a CAD drawing (SVG or DXF).
+    ///
+    /// Lines and curves are joined into closed outlines; a closed outline
+    /// inside another is a hole. When the drawing holds several separate
+    /// outlines and none is clearly the part, the import lists them and
+    /// asks for one (--pick N, or --layer/--id to narrow the drawing).
     Import {
-        /// The SVG or DXF file.
+        /// The drawing: .svg or .dxf.
         file: PathBuf,
-        /// Keep only the group (layer) with this id or label.
+        /// List the drawing's outlines (number, size, holes, source) and stop.
+        #[arg(long)]
+        list: bool,
+        /// Take outline N of the list (1 is the largest).
+        #[arg(long, value_name = "N")]
+        pick: Option<usize>,
+        /// Keep only geometry on this layer (DXF layer; SVG group id or
+        /// Inkscape layer label).
         #[arg(long, value_name = "NAME")]
         layer: Option<String>,
+        /// Keep only geometry with this id (SVG element or group id; DXF
+        /// entity handle).
+        #[arg(long, value_name = "ID")]
+        id: Option<String>,
+        /// The drawing's unit, over what it says or what is assumed: mm, cm,
+        /// m, in, ft, pt, px (for SVG: the unit of one user unit).
+        #[arg(long, value_name = "UNIT")]
+        units: Option<String>,
+        /// Pixels per inch of an SVG that gives no absolute size (default
+        /// 96, CSS; Illustrator writes 72).
+        #[arg(long, value_name = "N")]
+        dpi: Option<f64>,
         /// Multiply every coordinate (after units) by this.
         #[arg(long, default_value_t = 1.0)]
         scale: f64,
-        /// Largest deviation of flattened curves from the true curve, mm.
+        /// Largest deviation of flattened curves from the true curve, and
+        /// the distance within which ends join and points snap, mm.
         #[arg(long, value_name = "MM", default_value_t = 0.05)]
         tolerance: f64,
         /// Write the part file here (default: print it).

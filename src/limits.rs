@@ -253,6 +253,30 @@ pub static CENTER_DISK: Limit = limit(
     "mm",
 );
 
+/// `import --tolerance`: the chordal tolerance of flattened curves and the
+/// distance within which ends join and points snap.
+pub static IMPORT_TOLERANCE: Limit = limit(
+    "the import tolerance",
+    "--tolerance",
+    "",
+    1e-4,
+    10.0,
+    "mm",
+);
+/// `import --scale`.
+pub static IMPORT_SCALE: Limit = Limit {
+    what: "the import scale",
+    flag: "--scale",
+    key: "",
+    lo: 0.0,
+    lo_open: true,
+    hi: 1e6,
+    unit: "",
+    or: None,
+};
+/// `import --dpi`: pixels per inch of a drawing without absolute units.
+pub static IMPORT_DPI: Limit = limit("the drawing's resolution", "--dpi", "", 1.0, 10_000.0, "px/in");
+
 /// A fence the part fits on: longer than the part is wide (its largest
 /// radius `r` both ways from its center), so that a part can arrive on it
 /// at all (the starts are `[-l/2 + r, l/2 - r]`).
@@ -321,6 +345,8 @@ mod readme {
             &PUSH_NOISE,
             &TILT_NOISE,
             &CENTER_NOISE,
+            &IMPORT_TOLERANCE,
+            &IMPORT_DPI,
         ] {
             let r = l.range_text();
             assert!(readme.contains(&r), "README lacks {} {r}", l.what);

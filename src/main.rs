@@ -326,32 +326,34 @@ fn experiment_cmd(
 
 fn import_cmd(
     file: &Path,
-    layer: Option<&str>,
-    scale: f64,
-    tol: f64,
+    o: &onejoc::part::import::ImportOptions,
+    list: bool,
     dest: Option<&Path>,
     force: bool,
 ) -> Result<(), Failure> {
-    use onejoc::part::import;
-    if !(scale.is_finite() && scale > 0.0 && tol.is_finite() && tol > 0.0) {
-        return Err(msg("--scale and --tolerance must be positive numbers"));
+    use onejoc::limits::{IMPORT_DPI, IMPORT_SCALE, IMPORT_TOLERANCE};
+    use onejoc::part::import::{self, Format};
+    IMPORT_SCALE.check(o.scale).map_err(|e| msg(e.flag_text()))?;
+    IMPORT_TOLERANCE.check(o.tolerance).map_err(|e| msg(e.flag_text()))?;
+    if let Some(d) = o.dpi {
+        IMPORT_DPI.check(d).map_err(|e| msg(e.flag_text()))?;
     }
-    let ext = file
-        .extension()
-        .map(|e| e.to_string_lossy().to_lowercase())
-        .unwrap_or_default();
-    let bytes =
-        std::fs::read(file).map_err(|e| msg(format!("{}: cannot read: {e}", file.display())))?;
-    let imp = match ext.as_str() {
-        "dxf" => import::import_dxf(&bytes, scale, tol, layer),
-        "svg" => import::import_svg(&String::from_utf8_lossy(&bytes), scale, tol, layer),
-        _ => Err("unsupported file type: use .svg or .dxf".into()),
+    let shown = file.display().to_string();
+    let format = Format::of(file).ok_or_else(|| {
+        msg(format!(
+            "{shown}: unsupported file type: onejoc imports .svg and .dxf drawings"
+        ))
+    })?;
+    let bytes = std::fs::read(file).map_err(|e| msg(format!("{shown}: cannot read: {e}")))?;
+    if list {
+        let s = import::survey(&bytes, format, o).map_err(|e| msg(format!("{shown}: {e}")))?;
+        err_out(&out::import::survey_notes(&shown, &s));
+        return out(&import::list_text(&s.listed));
     }
-    .map_err(|e| msg(format!("{}: {e}", file.display())))?;
+    let imp = import::import(&bytes, format, o).map_err(|e| msg(format!("{shown}: {e}")))?;
     let name = file
         .file_stem()
         .map_or("part".into(), |s| s.to_string_lossy().into_owned());
-    let shown = file.display().to_string();
     let toml = import::to_part_toml(&name, &imp, &shown);
     // The imported part must be a valid part: check it as the loader would.
     let part = onejoc::part::parse_part(&shown, &toml, &name)?;
@@ -774,20 +776,37 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
         Some(Command::Check { plan, part, json }) => check_cmd(&plan, part.as_deref(), json),
         Some(Command::Import {
             file,
+            list,
+            pick,
             layer,
+            id,
+            units,
+            dpi,
             scale,
             tolerance,
             out: dest,
             force,
-        }) => import_cmd(
-            &file,
-            layer.as_deref(),
-            scale,
-            tolerance,
-            dest.as_deref(),
-            force,
-        )
-        .map(|_| ExitCode::SUCCESS),
+        }) => {
+            let units = match units.as_deref().map(|u| (u, onejoc::part::import::Units::parse(u))) {
+                Some((u, None)) => {
+                    return Err(msg(format!(
+                        "--units {u:?}: use mm, cm, m, in, ft, pt or px"
+                    )));
+                }
+                Some((_, some)) => some,
+                None => None,
+            };
+            let o = onejoc::part::import::ImportOptions {
+                scale,
+                tolerance,
+                layer,
+                id,
+                pick,
+                units,
+                dpi,
+            };
+            import_cmd(&file, &o, list, dest.as_deref(), force).map(|_| ExitCode::SUCCESS)
+        }
         Some(Command::Export {
             part,
             plan,

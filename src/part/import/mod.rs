@@ -1,545 +1,459 @@
-//! Parts from CAD outlines (issue 9, the import half): SVG `polygon`,
-//! `polyline`, `rect` and `path` (lines and curves, flattened to a
-//! tolerance), with transforms and units. The largest closed outline is the
-//! part; closed outlines inside it are holes; everything else is reported
-//! as ignored.
+//! Parts from CAD drawings (SVG and DXF). Each format has a reader that
+//! turns the file into pieces of geometry in mm with their sources
+//! ([`svg`], [`dxf`]); [`assemble`] joins, cleans and nests them into
+//! candidate parts, the same way for both; this module picks the part (or
+//! refuses, listing the candidates, when the drawing holds several and none
+//! is clearly the part) and checks it is a valid part, naming the drawing's
+//! element when it is not.
 
-use std::str::FromStr;
+pub mod assemble;
+pub mod dxf;
+pub mod flatten;
+pub mod svg;
 
-use svgtypes::{SimplePathSegment, SimplifyingPathParser, Transform};
+use std::collections::HashSet;
+
+use assemble::{Assembled, Candidate, Drawing, Ring};
+use flatten::P;
+
+/// A length unit for `--units`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Units {
+    Mm,
+    Cm,
+    M,
+    In,
+    Ft,
+    Pt,
+    Px,
+}
+
+impl Units {
+    pub fn parse(s: &str) -> Option<Units> {
+        Some(match s {
+            "mm" => Units::Mm,
+            "cm" => Units::Cm,
+            "m" => Units::M,
+            "in" | "inch" | "inches" => Units::In,
+            "ft" | "feet" => Units::Ft,
+            "pt" => Units::Pt,
+            "px" => Units::Px,
+            _ => return None,
+        })
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Units::Mm => "millimetre",
+            Units::Cm => "centimetre",
+            Units::M => "metre",
+            Units::In => "inch",
+            Units::Ft => "foot",
+            Units::Pt => "point (1/72 in)",
+            Units::Px => "CSS pixel (1/96 in)",
+        }
+    }
+
+    pub fn mm(self) -> f64 {
+        match self {
+            Units::Mm => 1.0,
+            Units::Cm => 10.0,
+            Units::M => 1000.0,
+            Units::In => 25.4,
+            Units::Ft => 304.8,
+            Units::Pt => 25.4 / 72.0,
+            Units::Px => 25.4 / 96.0,
+        }
+    }
+}
+
+/// The drawing's format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    Svg,
+    Dxf,
+}
+
+impl Format {
+    /// From a file name's extension.
+    pub fn of(path: &std::path::Path) -> Option<Format> {
+        match path
+            .extension()
+            .map(|e| e.to_string_lossy().to_lowercase())
+            .as_deref()
+        {
+            Some("svg") => Some(Format::Svg),
+            Some("dxf") => Some(Format::Dxf),
+            _ => None,
+        }
+    }
+}
+
+/// How to read a drawing.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ImportOptions {
+    /// Multiplies every coordinate after units.
+    pub scale: f64,
+    /// Chordal tolerance of flattened curves, and the distance within which
+    /// ends join and points snap (mm).
+    pub tolerance: f64,
+    /// Keep only geometry on this layer (DXF layer, SVG group id or label).
+    pub layer: Option<String>,
+    /// Keep only geometry with this id (SVG element or group id, DXF handle).
+    pub id: Option<String>,
+    /// Take the N-th candidate (1-based, as `--list` numbers them).
+    pub pick: Option<usize>,
+    /// The drawing's unit, overriding what it says or what is assumed.
+    pub units: Option<Units>,
+    /// Pixels per inch for an SVG without absolute units (default 96).
+    pub dpi: Option<f64>,
+}
+
+impl Default for ImportOptions {
+    fn default() -> Self {
+        ImportOptions {
+            scale: 1.0,
+            tolerance: 0.05,
+            layer: None,
+            id: None,
+            pick: None,
+            units: None,
+            dpi: None,
+        }
+    }
+}
+
+/// One candidate, as `--list` shows it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Listed {
+    /// 1-based, largest first.
+    pub index: usize,
+    /// The source of its outline.
+    pub what: String,
+    pub layer: Option<String>,
+    pub width: f64,
+    pub height: f64,
+    /// Area of material (holes taken out), mm².
+    pub area: f64,
+    pub holes: usize,
+}
+
+/// Everything the drawing held, before a part is picked.
+#[derive(Debug, Clone)]
+pub struct Survey {
+    pub drawing: Drawing,
+    pub assembled: Assembled,
+    pub listed: Vec<Listed>,
+}
 
 /// What an import produced.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Imported {
-    /// The outline, in mm (y up).
-    pub outline: Vec<[f64; 2]>,
+    /// The outline, in mm (y up), rounded to 1e-6 mm.
+    pub outline: Vec<P>,
     /// Holes, in mm.
-    pub holes: Vec<Vec<[f64; 2]>>,
-    /// What was ignored, and why.
+    pub holes: Vec<Vec<P>>,
+    /// Where the outline came from in the drawing.
+    pub source: String,
+    /// Which candidate it is and why it was taken.
+    pub choice: String,
+    /// Assumptions made (units).
+    pub notes: Vec<String>,
+    /// What cleaning did.
+    pub cleaned: Vec<String>,
+    /// What was not imported, one line a kind, counted.
     pub ignored: Vec<String>,
+    /// Outline points that are interior points of flattened curves (as
+    /// rounded): hull edges touching one are facets of a curve.
+    pub curve_points: HashSet<(u64, u64)>,
 }
 
-fn compose(a: &Transform, b: &Transform) -> Transform {
-    // a then b applied to points: p -> a(b(p)).
-    Transform::new(
-        a.a * b.a + a.c * b.b,
-        a.b * b.a + a.d * b.b,
-        a.a * b.c + a.c * b.d,
-        a.b * b.c + a.d * b.d,
-        a.a * b.e + a.c * b.f + a.e,
-        a.b * b.e + a.d * b.f + a.f,
-    )
-}
+/// The largest candidate is clearly the part when the others together have
+/// less than this fraction of its area.
+pub const CLEARLY_THE_PART: f64 = 0.1;
 
-fn apply(t: &Transform, x: f64, y: f64) -> [f64; 2] {
-    [t.a * x + t.c * y + t.e, t.b * x + t.d * y + t.f]
-}
+/// A part outside this size (its larger extent, mm) gets a warning: it is
+/// unlikely on a conveyor, and most likely read at the wrong scale.
+pub const PLAUSIBLE_MM: (f64, f64) = (2.0, 2000.0);
 
-/// Millimetres per unit of an SVG length unit.
-fn mm_per(unit: svgtypes::LengthUnit) -> Option<f64> {
-    use svgtypes::LengthUnit::*;
-    Some(match unit {
-        None | Px => 25.4 / 96.0,
-        Mm => 1.0,
-        Cm => 10.0,
-        In => 25.4,
-        Pt => 25.4 / 72.0,
-        Pc => 25.4 / 6.0,
-        _ => return Option::None,
+/// Read and assemble a drawing.
+pub fn survey(bytes: &[u8], format: Format, o: &ImportOptions) -> Result<Survey, String> {
+    let mut drawing = match format {
+        Format::Svg => {
+            let text = std::str::from_utf8(bytes)
+                .map_err(|_| "not an SVG file: it is not UTF-8 text (a compressed .svgz is not supported; unzip it)".to_string())?;
+            svg::read(text, o)?
+        }
+        Format::Dxf => dxf::read(bytes, o)?,
+    };
+    for (name, what) in [(&o.layer, "layer"), (&o.id, "id")] {
+        if let Some(n) = name
+            && drawing.keep_named(n, what) == 0
+        {
+            let mut known: Vec<&str> = drawing
+                .sources
+                .iter()
+                .filter_map(|s| if what == "layer" { s.layer.as_deref() } else { s.names.first().map(String::as_str) })
+                .collect();
+            known.sort_unstable();
+            known.dedup();
+            let shown: Vec<String> = known.iter().take(12).map(|k| format!("{k:?}")).collect();
+            return Err(format!(
+                "nothing in the drawing is on {what} {n:?}; {}",
+                if shown.is_empty() {
+                    "it has no named geometry".to_string()
+                } else {
+                    format!(
+                        "it has {}{}",
+                        shown.join(", "),
+                        if known.len() > 12 { ", …" } else { "" }
+                    )
+                }
+            ));
+        }
+    }
+    let assembled = assemble::assemble(&drawing, o.tolerance);
+    let listed = assembled
+        .candidates
+        .iter()
+        .enumerate()
+        .map(|(i, c)| Listed {
+            index: i + 1,
+            what: drawing.sources[c.outline.srcs[0]].what.clone(),
+            layer: drawing.sources[c.outline.srcs[0]].layer.clone(),
+            width: c.outline.width(),
+            height: c.outline.height(),
+            area: c.area(),
+            holes: c.holes.len(),
+        })
+        .collect();
+    Ok(Survey {
+        drawing,
+        assembled,
+        listed,
     })
 }
 
-fn num(n: &roxmltree::Node, name: &str) -> f64 {
-    n.attribute(name)
-        .and_then(|v| svgtypes::Length::from_str(v).ok())
-        .map_or(0.0, |l| l.number)
-}
-
-fn flatten_cubic(
-    out: &mut Vec<[f64; 2]>,
-    p0: [f64; 2],
-    p1: [f64; 2],
-    p2: [f64; 2],
-    p3: [f64; 2],
-    tol: f64,
-) {
-    let d = |a: [f64; 2], b: [f64; 2]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt();
-    let len = d(p0, p1) + d(p1, p2) + d(p2, p3);
-    let n = ((len / tol.max(1e-9)).sqrt().ceil() as usize).clamp(1, 2000);
-    for k in 1..=n {
-        let t = k as f64 / n as f64;
-        let u = 1.0 - t;
-        let b = [u * u * u, 3.0 * u * u * t, 3.0 * u * t * t, t * t * t];
-        out.push([
-            b[0] * p0[0] + b[1] * p1[0] + b[2] * p2[0] + b[3] * p3[0],
-            b[0] * p0[1] + b[1] * p1[1] + b[2] * p2[1] + b[3] * p3[1],
-        ]);
+/// The candidates as a table, for `--list` and for the refusal.
+pub fn list_text(listed: &[Listed]) -> String {
+    let mut s = String::from("   #  size (mm)              area (mm²)  holes  outline\n");
+    for l in listed {
+        s.push_str(&format!(
+            "{:>4}  {:>9.2} x {:<9.2}  {:>11.2}  {:>5}  {}{}\n",
+            l.index,
+            l.width,
+            l.height,
+            l.area,
+            l.holes,
+            l.what,
+            match &l.layer {
+                Some(layer) if !l.what.contains(&format!("{layer:?}")) => format!(" (in {layer:?})"),
+                _ => String::new(),
+            }
+        ));
     }
+    s
 }
 
-/// Rings (closed or open) of a path's data, in user units.
-/// A ring of points and whether it was closed.
-type Ring = (Vec<[f64; 2]>, bool);
+fn round6(p: P) -> P {
+    [(p[0] * 1e6).round() / 1e6, (p[1] * 1e6).round() / 1e6]
+}
 
-fn path_rings(data: &str, tol: f64) -> Result<Vec<Ring>, String> {
-    let mut rings: Vec<Ring> = Vec::new();
-    let mut cur: Vec<[f64; 2]> = Vec::new();
-    for seg in SimplifyingPathParser::from(data) {
-        let seg = seg.map_err(|e| format!("bad path data: {e}"))?;
-        let last = cur.last().copied().unwrap_or([0.0, 0.0]);
-        match seg {
-            SimplePathSegment::MoveTo { x, y } => {
-                if cur.len() > 1 {
-                    rings.push((std::mem::take(&mut cur), false));
-                }
-                cur = vec![[x, y]];
-            }
-            SimplePathSegment::LineTo { x, y } => cur.push([x, y]),
-            SimplePathSegment::CurveTo {
-                x1,
-                y1,
-                x2,
-                y2,
-                x,
-                y,
-            } => flatten_cubic(&mut cur, last, [x1, y1], [x2, y2], [x, y], tol),
-            SimplePathSegment::Quadratic { x1, y1, x, y } => {
-                let c1 = [
-                    last[0] + 2.0 / 3.0 * (x1 - last[0]),
-                    last[1] + 2.0 / 3.0 * (y1 - last[1]),
-                ];
-                let c2 = [x + 2.0 / 3.0 * (x1 - x), y + 2.0 / 3.0 * (y1 - y)];
-                flatten_cubic(&mut cur, last, c1, c2, [x, y], tol);
-            }
-            SimplePathSegment::ClosePath => {
-                if cur.len() > 2 {
-                    let start = cur[0];
-                    rings.push((std::mem::take(&mut cur), true));
-                    cur = vec![start];
-                } else {
-                    cur.clear();
-                }
+/// Import a drawing: the part, or an error that says what to do.
+pub fn import(bytes: &[u8], format: Format, o: &ImportOptions) -> Result<Imported, String> {
+    let s = survey(bytes, format, o)?;
+    let cands = &s.assembled.candidates;
+    let n = cands.len();
+    if n == 0 {
+        return Err(nothing_closed(&s, o));
+    }
+    let (k, choice) = match o.pick {
+        Some(p) if p == 0 || p > n => {
+            return Err(format!(
+                "--pick {p}: the drawing has {n} outline{} (numbered 1 to {n} by --list)",
+                if n == 1 { "" } else { "s" }
+            ));
+        }
+        Some(p) => (p - 1, format!("outline {p} of {n} (--pick {p})")),
+        None if n == 1 => (0, "the only closed outline".to_string()),
+        None => {
+            let rest: f64 = cands[1..].iter().map(|c| c.outline.area.abs()).sum();
+            if rest < CLEARLY_THE_PART * cands[0].outline.area.abs() {
+                (
+                    0,
+                    format!(
+                        "outline 1 of {n}: the other {} together have under a tenth of its area (--list shows them, --pick N takes another)",
+                        n - 1
+                    ),
+                )
+            } else {
+                return Err(format!(
+                    "the drawing holds {n} separate outlines and none is clearly the part:\n{}pick one with --pick N (or narrow the drawing with --layer NAME or --id ID)",
+                    list_text(&s.listed)
+                ));
             }
         }
-    }
-    if cur.len() > 1 {
-        rings.push((cur, false));
-    }
-    Ok(rings)
-}
-
-fn area(r: &[[f64; 2]]) -> f64 {
-    let n = r.len();
-    (0..n)
-        .map(|i| r[i][0] * r[(i + 1) % n][1] - r[(i + 1) % n][0] * r[i][1])
-        .sum::<f64>()
-        / 2.0
-}
-
-fn inside(poly: &[[f64; 2]], p: [f64; 2]) -> bool {
-    let n = poly.len();
-    let mut c = false;
-    for i in 0..n {
-        let (a, b) = (poly[i], poly[(i + 1) % n]);
-        if (a[1] > p[1]) != (b[1] > p[1])
-            && p[0] < a[0] + (p[1] - a[1]) * (b[0] - a[0]) / (b[1] - a[1])
-        {
-            c = !c;
-        }
-    }
-    c
-}
-
-/// Drop the closing repeat and consecutive duplicates.
-fn clean(mut r: Vec<[f64; 2]>, tol: f64) -> Vec<[f64; 2]> {
-    r.dedup_by(|a, b| (a[0] - b[0]).abs() <= tol * 1e-3 && (a[1] - b[1]).abs() <= tol * 1e-3);
-    while r.len() > 1 {
-        let (f, l) = (r[0], r[r.len() - 1]);
-        if (f[0] - l[0]).abs() <= tol * 1e-3 && (f[1] - l[1]).abs() <= tol * 1e-3 {
-            r.pop();
-        } else {
-            break;
-        }
-    }
-    r
-}
-
-/// Import an SVG document. `scale` multiplies the result (after units),
-/// `tolerance` (mm) bounds the curve flattening, `layer` keeps only the
-/// group with that `id` or `inkscape:label`.
-pub fn import_svg(
-    text: &str,
-    scale: f64,
-    tolerance: f64,
-    layer: Option<&str>,
-) -> Result<Imported, String> {
-    let doc =
-        roxmltree::Document::parse(text).map_err(|e| format!("not an SVG (XML) file: {e}"))?;
-    let root = doc.root_element();
-    if root.tag_name().name() != "svg" {
-        return Err("not an SVG file: the root element is not <svg>".into());
-    }
-    // User units to millimetres: width with a unit over the viewBox width.
-    let width = root
-        .attribute("width")
-        .and_then(|w| svgtypes::Length::from_str(w).ok());
-    let vb_w = root
-        .attribute("viewBox")
-        .map(|v| {
-            v.split([' ', ','])
-                .filter(|s| !s.is_empty())
-                .collect::<Vec<_>>()
-        })
-        .and_then(|v| v.get(2).and_then(|s| s.parse::<f64>().ok()));
-    let unit_mm = match (width, vb_w) {
-        (Some(w), Some(vw)) if vw > 0.0 => {
-            mm_per(w.unit).ok_or("the width's unit is not absolute")? * w.number / vw
-        }
-        _ => 25.4 / 96.0,
     };
-    let k = unit_mm * scale;
-    let tol_user = tolerance / k.max(1e-12);
-    let mut rings: Vec<Vec<[f64; 2]>> = Vec::new();
-    let mut ignored: Vec<String> = Vec::new();
-    let in_layer = |n: &roxmltree::Node| -> bool {
-        let Some(l) = layer else { return true };
-        n.ancestors().any(|a| {
-            a.has_tag_name("g")
-                && (a.attribute("id") == Some(l)
-                    || a.attributes()
-                        .any(|at| at.name() == "label" && at.value() == l))
-        })
-    };
-    for n in root.descendants().filter(|n| n.is_element()) {
-        let name = n.tag_name().name();
-        if n.ancestors()
-            .any(|a| a.has_tag_name("defs") || a.has_tag_name("clipPath") || a.has_tag_name("mask"))
-        {
-            continue;
+    let c: &Candidate = &cands[k];
+    // Open lines longer than the outline and reaching beyond it: the real
+    // outline is most likely among them, not closed.
+    if o.pick.is_none()
+        && let Some(ob) = s.assembled.open_bbox
+    {
+        let r = &c.outline;
+        let perimeter: f64 = (0..r.pts.len())
+            .map(|i| {
+                let (a, b) = (r.pts[i], r.pts[(i + 1) % r.pts.len()]);
+                (b[0] - a[0]).hypot(b[1] - a[1])
+            })
+            .sum();
+        let m = 0.05 * r.width().max(r.height());
+        let beyond = ob[0] < r.bbox[0] - m
+            || ob[1] < r.bbox[1] - m
+            || ob[2] > r.bbox[2] + m
+            || ob[3] > r.bbox[3] + m;
+        if beyond && s.assembled.open_length > perimeter {
+            return Err(format!(
+                "the drawing's open lines ({} pieces, {:.1} mm in all, spanning {:.2} x {:.2} mm) are longer than its closed outline ({:.2} x {:.2} mm, {}) and reach beyond it: the part's outline is most likely among them and not closed. Close it in the drawing (or give a larger --tolerance if its ends nearly meet, now {} mm), or take the closed outline anyway with --pick {}",
+                s.assembled.open.len(),
+                s.assembled.open_length,
+                ob[2] - ob[0],
+                ob[3] - ob[1],
+                r.width(),
+                r.height(),
+                s.listed[k].what,
+                o.tolerance,
+                k + 1
+            ));
         }
-        let shape = matches!(name, "rect" | "polygon" | "polyline" | "path");
-        if !shape {
-            if matches!(
-                name,
-                "text" | "circle" | "ellipse" | "line" | "image" | "use"
-            ) {
-                ignored.push(format!("<{name}> (not an outline)"));
-            }
-            continue;
-        }
-        if !in_layer(&n) {
-            ignored.push(format!("<{name}> on another layer"));
-            continue;
-        }
-        // The element's transform, composed with its ancestors'.
-        let mut t = Transform::default();
-        let chain: Vec<roxmltree::Node> = n.ancestors().collect();
-        for a in chain.iter().rev() {
-            if let Some(tr) = a.attribute("transform") {
-                let tt =
-                    Transform::from_str(tr).map_err(|e| format!("bad transform {tr:?}: {e}"))?;
-                t = compose(&t, &tt);
-            }
-        }
-        let local: Vec<Ring> = match name {
-            "rect" => {
-                let (x, y, w, h) = (
-                    num(&n, "x"),
-                    num(&n, "y"),
-                    num(&n, "width"),
-                    num(&n, "height"),
-                );
-                if w <= 0.0 || h <= 0.0 {
-                    ignored.push("<rect> of zero size".into());
-                    continue;
-                }
-                vec![(vec![[x, y], [x + w, y], [x + w, y + h], [x, y + h]], true)]
-            }
-            "polygon" | "polyline" => {
-                let pts: Vec<f64> = n
-                    .attribute("points")
-                    .unwrap_or("")
-                    .split([' ', ',', '\n', '\t'])
-                    .filter(|s| !s.is_empty())
-                    .map(|s| {
-                        s.parse::<f64>()
-                            .map_err(|_| format!("bad number {s:?} in <{name}> points"))
-                    })
-                    .collect::<Result<_, _>>()?;
-                let v: Vec<[f64; 2]> = pts.chunks_exact(2).map(|c| [c[0], c[1]]).collect();
-                let closed = name == "polygon" || v.first() == v.last();
-                vec![(v, closed)]
-            }
-            _ => path_rings(n.attribute("d").unwrap_or(""), tol_user)?,
+    }
+    let outline: Vec<P> = c.outline.pts.iter().map(|p| round6(*p)).collect();
+    let curve_points: HashSet<(u64, u64)> = c
+        .outline
+        .pts
+        .iter()
+        .filter(|p| s.drawing.curve_points.contains(&assemble::key(**p)))
+        .map(|p| assemble::key(round6(*p)))
+        .collect();
+    let holes: Vec<Vec<P>> = c
+        .holes
+        .iter()
+        .map(|h| h.pts.iter().map(|p| round6(*p)).collect())
+        .collect();
+    let what = |r: &Ring| s.drawing.sources[r.srcs[0]].what.clone();
+    let source = what(&c.outline);
+    // The part must be valid: say which element of the drawing is not.
+    if let Err(e) = crate::part::Part::with_holes("import", &outline, &holes, None) {
+        use crate::part::GeometryError as G;
+        let at = |v: &[P], i: usize| {
+            let p = v[i.min(v.len() - 1)];
+            format!("({:.3}, {:.3}) mm", p[0], p[1])
         };
-        for (ring, closed) in local {
-            let first_last = ring.first() == ring.last();
-            if !(closed || first_last) {
-                ignored.push(format!("an open <{name}>"));
-                continue;
-            }
-            let mm: Vec<[f64; 2]> = ring
-                .iter()
-                .map(|p| {
-                    let [x, y] = apply(&t, p[0], p[1]);
-                    [x * k, -y * k] // SVG's y points down
-                })
-                .collect();
-            let mm = clean(mm, tolerance);
-            if mm.len() >= 3 {
-                rings.push(mm);
-            }
-        }
+        let msg = match &e {
+            G::SelfIntersecting { a, .. } => format!(
+                "{source}: the outline crosses or touches itself near {}; fix the drawing there{}",
+                at(&outline, *a),
+                if c.outline.srcs.len() > 1 {
+                    format!(" (the loop was joined from {} pieces; a smaller --tolerance keeps close ends apart)", c.outline.srcs.len())
+                } else {
+                    String::new()
+                }
+            ),
+            G::BadHole { hole, why } => format!("{}: this hole is not a valid outline: {why}", what(&c.holes[*hole])),
+            G::HoleOutside { hole } => format!(
+                "{}: this hole touches or crosses the outline ({source}) or another hole; a part needs material around each hole",
+                what(&c.holes[*hole])
+            ),
+            other => format!("{source}: {other}"),
+        };
+        return Err(msg);
     }
-    if rings.is_empty() {
-        return Err("no closed outline found (rect, polygon, closed polyline or path)".into());
-    }
-    select(rings, ignored)
-}
-
-/// The largest ring is the outline; rings inside it are holes; others are
-/// reported as ignored.
-fn select(rings: Vec<Vec<[f64; 2]>>, mut ignored: Vec<String>) -> Result<Imported, String> {
-    let best = (0..rings.len())
-        .max_by(|&a, &b| area(&rings[a]).abs().total_cmp(&area(&rings[b]).abs()))
-        .ok_or("no closed outline found")?;
-    let outline = rings[best].clone();
-    let mut holes = Vec::new();
-    for (i, r) in rings.into_iter().enumerate() {
-        if i == best {
-            continue;
-        }
-        if r.iter().all(|p| inside(&outline, *p)) {
-            holes.push(r);
-        } else {
-            ignored.push("a closed outline outside the part".into());
-        }
-    }
+    let ignored: Vec<String> = s
+        .drawing
+        .skipped
+        .iter()
+        .map(|(what, n)| format!("{n} × {what}"))
+        .chain((s.assembled.open.len() > 0).then(|| {
+            format!(
+                "{} × open pieces that close no loop (construction lines, open cuts), e.g. {}",
+                s.assembled.open.len(),
+                s.drawing.sources[s.assembled.open[0]].what
+            )
+        }))
+        .chain((n > 1 && o.pick.is_none()).then(|| format!("{} × other closed outlines", n - 1)))
+        .collect();
     Ok(Imported {
         outline,
         holes,
+        source,
+        choice,
+        notes: s.drawing.notes.clone(),
+        cleaned: s.assembled.cleaned.clone(),
         ignored,
+        curve_points,
     })
 }
 
-/// The imported part as a part file.
-pub fn to_part_toml(name: &str, imp: &Imported, source: &str) -> String {
-    let pts = |v: &[[f64; 2]]| {
+/// Why nothing closed, with the first open piece named.
+fn nothing_closed(s: &Survey, o: &ImportOptions) -> String {
+    let kinds: Vec<String> = s
+        .drawing
+        .skipped
+        .iter()
+        .map(|(k, n)| format!("{n} × {k}"))
+        .collect();
+    let mut m = String::from("no closed outline found");
+    if let Some(&first) = s.assembled.open.first() {
+        m.push_str(&format!(
+            ": {} open piece{} did not close into a loop within the tolerance of {} mm (the first: {}); close the outline in the drawing, or give a larger --tolerance if its ends nearly meet",
+            s.assembled.open.len(),
+            if s.assembled.open.len() == 1 { "" } else { "s" },
+            o.tolerance,
+            s.drawing.sources[first].what
+        ));
+    } else if s.drawing.pieces.is_empty() {
+        m.push_str(": the drawing has no lines, curves or shapes");
+    }
+    if !s.assembled.cleaned.is_empty() {
+        m.push_str(&format!("; cleaning: {}", s.assembled.cleaned.join(", ")));
+    }
+    if !kinds.is_empty() {
+        m.push_str(&format!("; not imported: {}", kinds.join(", ")));
+    }
+    m
+}
+
+/// The imported part as a part file, with where it came from and what was
+/// assumed and cleaned in its comment.
+pub fn to_part_toml(name: &str, imp: &Imported, file: &str) -> String {
+    let pts = |v: &[P]| {
         v.iter()
             .map(|[x, y]| format!("[{x:.6}, {y:.6}]"))
             .collect::<Vec<_>>()
             .join(", ")
     };
+    // A comment is one line: no control characters from the drawing.
+    let line = |t: &str| t.replace(|c: char| c.is_control(), " ");
     let mut s = format!(
-        "# Imported from {source} by onejoc import.\nname = {:?}\nunits = \"mm\"\nvertices = [{}]\n",
+        "# Imported from {} by onejoc import.\n# outline: {} ({})\n",
+        line(file),
+        line(&imp.source),
+        line(&imp.choice)
+    );
+    for n in &imp.notes {
+        s.push_str(&format!("# {}\n", line(n)));
+    }
+    if !imp.cleaned.is_empty() {
+        s.push_str(&format!("# cleaned: {}\n", line(&imp.cleaned.join(", "))));
+    }
+    s.push_str(&format!(
+        "name = {:?}\nunits = \"mm\"\nvertices = [{}]\n",
         name,
         pts(&imp.outline)
-    );
+    ));
     if !imp.holes.is_empty() {
         let hs: Vec<String> = imp.holes.iter().map(|h| format!("[{}]", pts(h))).collect();
         s.push_str(&format!("holes = [{}]\n", hs.join(", ")));
     }
     s
-}
-
-/// Points of an arc from `p` to `q` with DXF bulge `b` (tan of a quarter
-/// of the included angle, positive CCW), excluding `p`, flattened to `tol`.
-fn bulge_arc(out: &mut Vec<[f64; 2]>, p: [f64; 2], q: [f64; 2], b: f64, tol: f64) {
-    let (dx, dy) = (q[0] - p[0], q[1] - p[1]);
-    let l = (dx * dx + dy * dy).sqrt();
-    if b.abs() < 1e-12 || l == 0.0 {
-        out.push(q);
-        return;
-    }
-    let theta = 4.0 * b.atan();
-    let h = (l / 2.0) / (theta / 2.0).tan();
-    let c = [
-        (p[0] + q[0]) / 2.0 - dy / l * h,
-        (p[1] + q[1]) / 2.0 + dx / l * h,
-    ];
-    let r = ((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2)).sqrt();
-    arc_points(out, c, r, (p[1] - c[1]).atan2(p[0] - c[0]), theta, tol);
-    if let Some(last) = out.last_mut() {
-        *last = q;
-    }
-}
-
-/// Points of an arc of center `c`, radius `r`, from angle `a0` sweeping
-/// `sweep` radians (excluding the start), flattened to `tol`.
-fn arc_points(out: &mut Vec<[f64; 2]>, c: [f64; 2], r: f64, a0: f64, sweep: f64, tol: f64) {
-    let step = 2.0 * (1.0 - (tol / r.max(1e-12)).min(1.0)).acos().max(1e-3);
-    let n = ((sweep.abs() / step).ceil() as usize).clamp(1, 4000);
-    for k in 1..=n {
-        let a = a0 + sweep * k as f64 / n as f64;
-        out.push([c[0] + r * a.cos(), c[1] + r * a.sin()]);
-    }
-}
-
-fn push_poly(
-    v: &[([f64; 2], f64)],
-    closed: bool,
-    tol: f64,
-    rings: &mut Vec<Vec<[f64; 2]>>,
-    pieces: &mut Vec<Vec<[f64; 2]>>,
-) {
-    if v.len() < 2 {
-        return;
-    }
-    let mut out = vec![v[0].0];
-    let n = v.len();
-    let segs = if closed { n } else { n - 1 };
-    for i in 0..segs {
-        let (p, b) = v[i];
-        let q = v[(i + 1) % n].0;
-        bulge_arc(&mut out, p, q, b, tol);
-    }
-    if closed || v[0].0 == v[n - 1].0 {
-        rings.push(out);
-    } else {
-        pieces.push(out);
-    }
-}
-
-/// Read a DXF drawing. The `dxf` crate panics on some malformed header
-/// values (a date out of chrono's range, found by the fuzzer): that is a
-/// file it cannot read, not a crash, so the panic is caught (its default
-/// message silenced) and reported like any other unreadable file.
-fn load_dxf(bytes: &[u8]) -> Result<dxf::Drawing, String> {
-    let hook = std::panic::take_hook();
-    std::panic::set_hook(Box::new(|_| {}));
-    let r = std::panic::catch_unwind(|| dxf::Drawing::load(&mut std::io::Cursor::new(bytes)));
-    std::panic::set_hook(hook);
-    match r {
-        Ok(Ok(d)) => Ok(d),
-        Ok(Err(e)) => Err(format!("not a readable DXF file: {e}")),
-        Err(p) => {
-            let why = p
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| p.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "a value it cannot represent".into());
-            Err(format!(
-                "not a readable DXF file: the DXF reader failed on it ({why}); re-export it from the CAD program"
-            ))
-        }
-    }
-}
-
-/// Import a DXF drawing: `LWPOLYLINE`, `POLYLINE` (with bulges), `CIRCLE`,
-/// and chains of `LINE` and `ARC` joined end to end. Units from `$INSUNITS`
-/// (unitless is taken as mm).
-pub fn import_dxf(
-    bytes: &[u8],
-    scale: f64,
-    tolerance: f64,
-    layer: Option<&str>,
-) -> Result<Imported, String> {
-    use dxf::entities::EntityType;
-    let drawing = load_dxf(bytes)?;
-    let unit = match drawing.header.default_drawing_units {
-        dxf::enums::Units::Inches => 25.4,
-        dxf::enums::Units::Feet => 304.8,
-        dxf::enums::Units::Centimeters => 10.0,
-        dxf::enums::Units::Meters => 1000.0,
-        _ => 1.0,
-    };
-    let k = unit * scale;
-    let tol = tolerance / k.max(1e-12);
-    let mut rings: Vec<Vec<[f64; 2]>> = Vec::new();
-    let mut pieces: Vec<Vec<[f64; 2]>> = Vec::new();
-    let mut ignored: Vec<String> = Vec::new();
-    for e in drawing.entities() {
-        if layer.is_some_and(|l| e.common.layer != l) {
-            ignored.push(format!("an entity on layer {:?}", e.common.layer));
-            continue;
-        }
-        match &e.specific {
-            EntityType::LwPolyline(p) => {
-                let v: Vec<([f64; 2], f64)> =
-                    p.vertices.iter().map(|v| ([v.x, v.y], v.bulge)).collect();
-                push_poly(&v, p.is_closed(), tol, &mut rings, &mut pieces);
-            }
-            EntityType::Polyline(p) => {
-                let v: Vec<([f64; 2], f64)> = p
-                    .vertices()
-                    .map(|v| ([v.location.x, v.location.y], v.bulge))
-                    .collect();
-                push_poly(&v, p.is_closed(), tol, &mut rings, &mut pieces);
-            }
-            EntityType::Circle(c) => {
-                let mut r = vec![[c.center.x + c.radius, c.center.y]];
-                arc_points(
-                    &mut r,
-                    [c.center.x, c.center.y],
-                    c.radius,
-                    0.0,
-                    std::f64::consts::TAU,
-                    tol,
-                );
-                r.pop();
-                rings.push(r);
-            }
-            EntityType::Line(l) => pieces.push(vec![[l.p1.x, l.p1.y], [l.p2.x, l.p2.y]]),
-            EntityType::Arc(a) => {
-                let (s0, s1) = (a.start_angle.to_radians(), a.end_angle.to_radians());
-                let sweep = (s1 - s0).rem_euclid(std::f64::consts::TAU);
-                let sweep = if sweep == 0.0 {
-                    std::f64::consts::TAU
-                } else {
-                    sweep
-                };
-                let c = [a.center.x, a.center.y];
-                let mut v = vec![[c[0] + a.radius * s0.cos(), c[1] + a.radius * s0.sin()]];
-                arc_points(&mut v, c, a.radius, s0, sweep, tol);
-                pieces.push(v);
-            }
-            other => {
-                let kind = format!("{other:?}");
-                ignored.push(format!(
-                    "a {} entity",
-                    kind.split(['(', ' ', '{']).next().unwrap_or("?")
-                ));
-            }
-        }
-    }
-    // Chain open pieces end to end into closed rings.
-    let near = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs() <= tol && (a[1] - b[1]).abs() <= tol;
-    while let Some(mut chain) = pieces.pop() {
-        while let Some(&end) = chain.last() {
-            let Some(i) = pieces.iter().position(|p| {
-                p.first().is_some_and(|&f| near(f, end)) || p.last().is_some_and(|&l| near(l, end))
-            }) else {
-                break;
-            };
-            let mut p = pieces.swap_remove(i);
-            if !p.first().is_some_and(|&f| near(f, end)) {
-                p.reverse();
-            }
-            chain.extend(p.into_iter().skip(1));
-        }
-        let closed = chain.len() > 3
-            && chain
-                .first()
-                .zip(chain.last())
-                .is_some_and(|(&f, &l)| near(f, l));
-        if closed {
-            rings.push(chain);
-        } else {
-            ignored.push("an open chain of lines and arcs".into());
-        }
-    }
-    let rings: Vec<Vec<[f64; 2]>> = rings
-        .into_iter()
-        .map(|r| {
-            clean(
-                r.into_iter().map(|[x, y]| [x * k, y * k]).collect(),
-                tolerance,
-            )
-        })
-        .filter(|r| r.len() >= 3)
-        .collect();
-    if rings.is_empty() {
-        return Err("no closed outline found (LWPOLYLINE, POLYLINE, CIRCLE, or a closed chain of LINE and ARC)".into());
-    }
-    select(rings, ignored)
 }
