@@ -407,7 +407,6 @@ pub fn assemble(d: &Drawing, tol: f64) -> Assembled {
     // background behind stroked cuts, a stroked frame around filled
     // shapes). A plate as big as the page, with holes drawn like it, stays.
     let mut dropped = vec![false; n];
-    let mut frame = vec![false; n];
     if let Some(page) = d.page {
         let slack = 0.02 * (page[2] - page[0]).max(page[3] - page[1]);
         for i in 0..n {
@@ -423,7 +422,6 @@ pub fn assemble(d: &Drawing, tol: f64) -> Assembled {
                 });
             if is_page && apart {
                 dropped[i] = true;
-                frame[i] = true;
                 *counts.entry("page frames or backgrounds ignored").or_default() += 1;
             }
         }
@@ -448,16 +446,13 @@ pub fn assemble(d: &Drawing, tol: f64) -> Assembled {
         if dropped[i] || depth[h] % 2 == 0 {
             continue;
         }
-        if let (Some((ci, _)), Some((ch, rh))) = (rings[i].circle(tol), rings[h].circle(tol))
+        // Only a circle with nothing inside: a disc with holes of its own is
+        // an island (a part lying in the hole), not a counterbore.
+        let leaf = !parent.contains(&Some(i));
+        if let (true, Some((ci, _)), Some((ch, rh))) =
+            (leaf, rings[i].circle(tol), rings[h].circle(tol))
             && near(ci, ch, tol.max(0.002 * rh))
         {
-            dropped[i] = true;
-            *counts.entry("inner circles of counterbores dropped").or_default() += 1;
-        }
-    }
-    // Whatever was inside a dropped counterbore circle goes with it.
-    for i in 0..n {
-        if !dropped[i] && under_a_counterbore(i, &parent, &dropped, &frame) {
             dropped[i] = true;
             *counts.entry("inner circles of counterbores dropped").or_default() += 1;
         }
@@ -491,18 +486,6 @@ pub fn assemble(d: &Drawing, tol: f64) -> Assembled {
         .map(|(what, n)| format!("{n} {what}"))
         .collect();
     a
-}
-
-/// A loop under a dropped counterbore circle (not under a dropped frame).
-fn under_a_counterbore(i: usize, parent: &[Option<usize>], dropped: &[bool], frame: &[bool]) -> bool {
-    let mut p = parent[i];
-    while let Some(q) = p {
-        if dropped[q] && !frame[q] {
-            return true;
-        }
-        p = parent[q];
-    }
-    false
 }
 
 /// Smallest loop across which a loop is kept, mm (plotter artefacts of

@@ -170,7 +170,7 @@ pub struct Imported {
 
 /// The largest candidate is clearly the part when the others together have
 /// less than this fraction of its area.
-pub const CLEARLY_THE_PART: f64 = 0.1;
+pub const CLEARLY_THE_PART: f64 = 0.05;
 
 /// A part outside this size (its larger extent, mm) gets a warning: it is
 /// unlikely on a conveyor, and most likely read at the wrong scale.
@@ -282,7 +282,7 @@ pub fn import(bytes: &[u8], format: Format, o: &ImportOptions) -> Result<Importe
                 (
                     0,
                     format!(
-                        "outline 1 of {n}: the other {} together have under a tenth of its area (--list shows them, --pick N takes another)",
+                        "outline 1 of {n}: the other {} together have under a twentieth of its area (--list shows them, --pick N takes another)",
                         n - 1
                     ),
                 )
