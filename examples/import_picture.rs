@@ -31,7 +31,10 @@ fn main() -> Result<(), String> {
             Ok(inner) => svg.push_str(&format!("<g transform='translate(10,28)'>{inner}</g>")),
             Err(e) => svg.push_str(&format!(
                 "<text x='8' y='40' font-size='11' fill='#c00' font-family='sans-serif'>{}</text>",
-                e.chars().take(60).collect::<String>().replace(['<', '>', '&'], " ")
+                e.chars()
+                    .take(60)
+                    .collect::<String>()
+                    .replace(['<', '>', '&'], " ")
             )),
         }
         svg.push_str("</g>");

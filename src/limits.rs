@@ -58,7 +58,10 @@ impl Limit {
         let or = self.or.map_or(String::new(), |o| {
             format!(", or {} for the default", num(o))
         });
-        format!("{lo} to {} {}{or}", num(self.hi), self.unit)
+        format!("{lo} to {} {}", num(self.hi), self.unit)
+            .trim_end()
+            .to_string()
+            + &or
     }
 }
 
@@ -255,14 +258,8 @@ pub static CENTER_DISK: Limit = limit(
 
 /// `import --tolerance`: the chordal tolerance of flattened curves and the
 /// distance within which ends join and points snap.
-pub static IMPORT_TOLERANCE: Limit = limit(
-    "the import tolerance",
-    "--tolerance",
-    "",
-    1e-4,
-    10.0,
-    "mm",
-);
+pub static IMPORT_TOLERANCE: Limit =
+    limit("the import tolerance", "--tolerance", "", 1e-4, 10.0, "mm");
 /// `import --scale`.
 pub static IMPORT_SCALE: Limit = Limit {
     what: "the import scale",
@@ -275,7 +272,14 @@ pub static IMPORT_SCALE: Limit = Limit {
     or: None,
 };
 /// `import --dpi`: pixels per inch of a drawing without absolute units.
-pub static IMPORT_DPI: Limit = limit("the drawing's resolution", "--dpi", "", 1.0, 10_000.0, "px/in");
+pub static IMPORT_DPI: Limit = limit(
+    "the drawing's resolution",
+    "--dpi",
+    "",
+    1.0,
+    10_000.0,
+    "px/in",
+);
 
 /// A fence the part fits on: longer than the part is wide (its largest
 /// radius `r` both ways from its center), so that a part can arrive on it

@@ -333,8 +333,12 @@ fn import_cmd(
 ) -> Result<(), Failure> {
     use onejoc::limits::{IMPORT_DPI, IMPORT_SCALE, IMPORT_TOLERANCE};
     use onejoc::part::import::{self, Format};
-    IMPORT_SCALE.check(o.scale).map_err(|e| msg(e.flag_text()))?;
-    IMPORT_TOLERANCE.check(o.tolerance).map_err(|e| msg(e.flag_text()))?;
+    IMPORT_SCALE
+        .check(o.scale)
+        .map_err(|e| msg(e.flag_text()))?;
+    IMPORT_TOLERANCE
+        .check(o.tolerance)
+        .map_err(|e| msg(e.flag_text()))?;
     if let Some(d) = o.dpi {
         IMPORT_DPI.check(d).map_err(|e| msg(e.flag_text()))?;
     }
@@ -787,7 +791,10 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
             out: dest,
             force,
         }) => {
-            let units = match units.as_deref().map(|u| (u, onejoc::part::import::Units::parse(u))) {
+            let units = match units
+                .as_deref()
+                .map(|u| (u, onejoc::part::import::Units::parse(u)))
+            {
                 Some((u, None)) => {
                     return Err(msg(format!(
                         "--units {u:?}: use mm, cm, m, in, ft, pt or px"

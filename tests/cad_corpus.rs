@@ -86,7 +86,11 @@ fn real_drawings_import_right_or_are_refused_with_the_fix() {
     let n = corpus.file.len();
     assert!(files.len() >= 40, "{} files", files.len());
     assert!(projects.len() >= 8, "{projects:?}");
-    assert!(wrong.is_empty(), "imported wrong with success:\n{}", wrong.join("\n"));
+    assert!(
+        wrong.is_empty(),
+        "imported wrong with success:\n{}",
+        wrong.join("\n")
+    );
     assert!(
         right as f64 >= 0.9 * n as f64,
         "{right} of {n} right; refused where a part was expected:\n{}",

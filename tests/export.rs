@@ -6,8 +6,8 @@ mod common;
 use assert_cmd::Command;
 use common::stdout_of;
 
-fn parse(svg: &str) -> roxmltree::Document<'_> {
-    let doc = roxmltree::Document::parse(svg).expect("well-formed SVG");
+fn parse(svg: &str) -> resvg::usvg::roxmltree::Document<'_> {
+    let doc = resvg::usvg::roxmltree::Document::parse(svg).expect("well-formed SVG");
     assert_eq!(doc.root_element().tag_name().name(), "svg");
     doc
 }

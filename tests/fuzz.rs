@@ -47,15 +47,30 @@ fn seed() -> u64 {
 /// The shipped inputs: `(path, text)`.
 fn corpus() -> Vec<(PathBuf, Vec<u8>)> {
     let mut v = Vec::new();
-    for dir in ["parts", "plans", "tests/parts"] {
+    let mut dirs: Vec<String> = ["parts", "plans", "tests/parts"].map(String::from).to_vec();
+    // The real drawings of the CAD corpus (issue 17).
+    if let Ok(rd) = std::fs::read_dir("tests/cad") {
+        let mut cad: Vec<String> = rd
+            .filter_map(|e| e.ok())
+            .filter(|e| e.path().is_dir())
+            .map(|e| e.path().to_string_lossy().into_owned())
+            .collect();
+        cad.sort();
+        dirs.extend(cad);
+    }
+    for dir in &dirs {
         let Ok(rd) = std::fs::read_dir(dir) else {
             continue;
         };
         let mut files: Vec<PathBuf> = rd.filter_map(|e| e.ok().map(|e| e.path())).collect();
         files.sort();
         for p in files {
-            let ext = p.extension().and_then(|e| e.to_str()).unwrap_or("");
-            if matches!(ext, "toml" | "svg" | "dxf")
+            let ext = p
+                .extension()
+                .and_then(|e| e.to_str())
+                .unwrap_or("")
+                .to_lowercase();
+            if matches!(ext.as_str(), "toml" | "svg" | "dxf")
                 && let Ok(b) = std::fs::read(&p)
             {
                 v.push((p, b));
@@ -186,8 +201,10 @@ fn read_all_ways(name: &str, bytes: &[u8]) {
     let r = std::panic::catch_unwind(|| {
         let _ = onejoc::part::parse_part(name, &text, "fuzz");
         let _ = onejoc::plan::file::parse_plan(name, &text);
-        let _ = onejoc::part::import::import_svg(&text, 1.0, 0.1, None);
-        let _ = onejoc::part::import::import_dxf(bytes, 1.0, 0.1, None);
+        use onejoc::part::import::{Format, ImportOptions, import};
+        let o = ImportOptions::default();
+        let _ = import(text.as_bytes(), Format::Svg, &o);
+        let _ = import(bytes, Format::Dxf, &o);
     });
     if r.is_err() {
         keep_failure(name, bytes);
@@ -406,7 +423,27 @@ fn every_flag_survives_values_in_and_out_of_range() {
         ];
         let (sf, sv) = sim[pick(&mut g, sim.len())];
         let sval = sv[pick(&mut g, sv.len())];
+        let import_flags = [
+            "--tolerance",
+            "--scale",
+            "--dpi",
+            "--pick",
+            "--units",
+            "--layer",
+            "--id",
+        ];
+        let drawings = [
+            "parts/bracket.svg",
+            "parts/plate.dxf",
+            "tests/cad/openscad/polygons.dxf",
+        ];
+        let import = vec![
+            "import".into(),
+            drawings[pick(&mut g, drawings.len())].into(),
+            format!("{}={v}", import_flags[pick(&mut g, import_flags.len())]),
+        ];
         let cmds: Vec<Vec<String>> = vec![
+            import,
             vec!["plan".into(), part.clone(), flag.clone()],
             vec![
                 "simulate".into(),

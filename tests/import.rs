@@ -26,8 +26,18 @@ fn the_shipped_svg_imports_to_its_part_file() {
     let report = String::from_utf8_lossy(&out.stderr);
     assert!(report.contains("2 holes"), "{report}");
     assert!(report.contains("60.00 x 40.00 mm"), "{report}");
+    // What was left out is counted in one line, the open line named.
     assert!(
-        report.contains("ignored: <text>") && report.contains("ignored: <line>"),
+        report.contains("not imported: 1 × <text> elements (not outlines), 1 × open pieces that close no loop (construction lines, open cuts), e.g. the <line> at line 15"),
+        "{report}"
+    );
+    assert!(
+        report.contains("outline: the <path> at line 8 (the only closed outline)"),
+        "{report}"
+    );
+    assert!(
+        report
+            .contains("assumed: units from the drawing's width=\"80mm\" over its viewBox width 80"),
         "{report}"
     );
     let part = onejoc::part::load_part(std::path::Path::new("parts/bracket_svg.toml")).unwrap();
@@ -83,8 +93,245 @@ fn units_transforms_and_layers() {
         .output()
         .unwrap();
     assert!(String::from_utf8_lossy(&out.stderr).contains("40.00 x 30.00 mm"));
+    // Without it the two are separate outlines, neither clearly the part:
+    // refused with the list and the fix, nothing on standard output.
     let out = onejoc().arg("import").arg(&p).output().unwrap();
-    assert!(String::from_utf8_lossy(&out.stderr).contains("90.00 x 90.00 mm"));
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stdout.is_empty());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("the drawing holds 2 separate outlines and none is clearly the part"),
+        "{err}"
+    );
+    assert!(
+        err.contains("90.00 x 90.00") && err.contains("(in \"notes\")"),
+        "{err}"
+    );
+    assert!(err.contains("pick one with --pick N"), "{err}");
+    // --id takes one element, --pick one of the list.
+    for args in [&["--id", "part"][..], &["--pick", "2"][..]] {
+        let out = onejoc().arg("import").arg(&p).args(args).output().unwrap();
+        assert!(out.status.success(), "{args:?}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains("40.00 x 30.00 mm"),
+            "{args:?}"
+        );
+    }
+    let out = onejoc()
+        .arg("import")
+        .arg(&p)
+        .args(["--pick", "3"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--pick 3: the drawing has 2 outlines"));
+    let out = onejoc()
+        .arg("import")
+        .arg(&p)
+        .args(["--layer", "nope"])
+        .output()
+        .unwrap();
+    assert!(
+        String::from_utf8_lossy(&out.stderr)
+            .contains("nothing in the drawing is on layer \"nope\"; it has \"notes\", \"part\""),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn list_shows_the_outlines_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let dest = dir.path().join("x.toml");
+    let out = onejoc()
+        .args([
+            "import",
+            "tests/cad/boxes.py/LaserHoldfast.svg",
+            "--list",
+            "-o",
+        ])
+        .arg(&dest)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert!(!dest.exists());
+    let table = String::from_utf8_lossy(&out.stdout);
+    let rows: Vec<&str> = table.lines().skip(1).collect();
+    assert_eq!(rows.len(), 2, "{table}");
+    // The calibration bar (100 x 10) is listed first: it is the largest.
+    assert!(rows[0].contains("100.00 x 10.00"), "{table}");
+    assert!(rows[1].contains("(in \"p-1\")"), "{table}");
+}
+
+#[test]
+fn units_are_said_and_can_be_given() {
+    // Old OpenSCAD exports: unitless width, coordinates in mm.
+    let svg = r#"<!DOCTYPE svg PUBLIC "-//W3C//DTD SVG 1.1//EN" "http://www.w3.org/Graphics/SVG/1.1/DTD/svg11.dtd">
+<svg xmlns="http://www.w3.org/2000/svg" width="50" height="40" viewBox="0 0 50 40"><rect width="50" height="40"/></svg>"#;
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("old.svg");
+    std::fs::write(&p, svg).unwrap();
+    let run = |args: &[&str]| {
+        let out = onejoc().arg("import").arg(&p).args(args).output().unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        (
+            String::from_utf8(out.stdout).unwrap(),
+            String::from_utf8_lossy(&out.stderr).to_string(),
+        )
+    };
+    let (toml, err) = run(&[]);
+    // 50 px at 96 px/in is 13.23 mm, said on the terminal and in the file.
+    assert!(err.contains("13.23 x 10.58 mm"), "{err}");
+    assert!(
+        err.contains("assumed: the SVG does not say its size in mm or inches"),
+        "{err}"
+    );
+    assert!(
+        toml.contains("# the SVG does not say its size in mm or inches"),
+        "{toml}"
+    );
+    let (_, err) = run(&["--units", "mm"]);
+    assert!(
+        err.contains("50.00 x 40.00 mm") && err.contains("(--units)"),
+        "{err}"
+    );
+    let (_, err) = run(&["--dpi", "72"]);
+    assert!(err.contains("17.64 x 14.11 mm"), "{err}");
+    // A part of 13 mm is plausible; one of 0.5 mm is not.
+    let (_, err) = run(&["--scale", "0.03"]);
+    assert!(
+        err.contains("warning: the part is 0.397 mm across, very small"),
+        "{err}"
+    );
+    let out = onejoc()
+        .arg("import")
+        .arg(&p)
+        .args(["--units", "furlong"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("use mm, cm, m, in, ft, pt or px"));
+    // A DXF without $INSUNITS is read as mm, and says so; --units in scales it.
+    let out = onejoc()
+        .args([
+            "import",
+            "tests/cad/prusa/MK3-rear-plate.dxf",
+            "--units",
+            "in",
+        ])
+        .output()
+        .unwrap();
+    let (toml, err) = (
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8_lossy(&out.stderr).to_string(),
+    );
+    assert!(err.contains("7061.20 x 1270.00 mm"), "{err}");
+    assert!(
+        toml.contains("# drawing units taken as inch (--units)"),
+        "{toml}"
+    );
+    let out = onejoc()
+        .args(["import", "tests/cad/prusa/MK3-rear-plate.dxf"])
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&out.stderr).contains(
+        "assumed: the drawing does not say its units (no $INSUNITS): read as millimetres"
+    ));
+}
+
+#[test]
+fn errors_name_the_element_of_the_drawing() {
+    // A self-crossing outline in a DXF: the entity and where it crosses.
+    let dxf = "0\nSECTION\n2\nENTITIES\n0\nLWPOLYLINE\n5\n2A\n8\nCUT\n90\n5\n70\n1\n10\n0\n20\n0\n10\n40\n20\n0\n10\n40\n20\n30\n10\n20\n20\n-10\n10\n0\n20\n30\n0\nENDSEC\n0\nEOF\n";
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("cross.dxf");
+    std::fs::write(&p, dxf).unwrap();
+    let out = onejoc().arg("import").arg(&p).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains(
+            "LWPOLYLINE handle 2A on layer \"CUT\": the outline crosses or touches itself near"
+        ),
+        "{err}"
+    );
+    assert!(!err.contains(".toml"), "{err}");
+    // Bad path data: the element and its line, not half an outline.
+    let out = import_text(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\">\n<path id=\"rim\" d=\"M 0 0 L 10 0 L 10 10 Z\"/>\n<path d=\"M 0 0 L 10 q\"/></svg>",
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("the <path> at line 3 has bad path data"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_kicad_style_background_is_not_the_part() {
+    // A filled page background behind a stroked board edge with holes
+    // drawn as separate elements: the board is the part.
+    let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" width="100mm" height="80mm" viewBox="0 0 100 80">
+<rect x="0" y="0" width="100" height="80" fill="white" stroke="none"/>
+<g id="Edge.Cuts" fill="none" stroke="black" stroke-width="0.1">
+<path d="M 10 10 L 60 10 L 60 40 L 10 40 Z"/>
+<circle cx="20" cy="20" r="3"/><circle cx="50" cy="30" r="3"/>
+<circle cx="20" cy="20" r="1.5"/>
+</g></svg>"#;
+    let out = import_text(svg);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("50.00 x 30.00 mm"), "{err}");
+    assert!(err.contains("2 holes"), "{err}");
+    assert!(
+        err.contains("1 page frames or backgrounds ignored"),
+        "{err}"
+    );
+    assert!(
+        err.contains("1 inner circles of counterbores dropped"),
+        "{err}"
+    );
+}
+
+#[test]
+fn outlines_in_pieces_are_joined() {
+    // One <line> a side (a plotter's export), and an Inkscape loop split
+    // into two subpaths, ends 0.01 mm apart.
+    let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" width="100mm" height="100mm" viewBox="0 0 100 100">
+<line x1="0" y1="0" x2="40" y2="0" stroke="black"/><line x1="40" y1="0" x2="40" y2="30" stroke="black"/>
+<line x1="0" y1="30" x2="40" y2="30" stroke="black"/><line x1="0" y1="30" x2="0" y2="0" stroke="black"/>
+<path d="M 10 10 L 20 10 L 20 20 M 20.01 20 L 10 20 L 10 10" fill="none" stroke="black"/>
+</svg>"#;
+    let out = import_text(svg);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains("40.00 x 30.00 mm") && err.contains("1 hole,"),
+        "{err}"
+    );
+    assert!(err.contains("6 open pieces joined into loops"), "{err}");
+}
+
+#[test]
+fn the_help_says_what_import_reads() {
+    let out = onejoc().args(["import", "--help"]).output().unwrap();
+    let help = String::from_utf8_lossy(&out.stdout);
+    assert!(help.contains("The drawing: .svg or .dxf"), "{help}");
+    for flag in [
+        "--list",
+        "--pick",
+        "--layer",
+        "--id",
+        "--units",
+        "--dpi",
+        "--tolerance",
+    ] {
+        assert!(help.contains(flag), "{flag}");
+    }
 }
 
 #[test]
@@ -102,7 +349,11 @@ fn bad_or_unsupported_files_are_errors_not_panics() {
         ),
         (
             r#"<svg xmlns="http://www.w3.org/2000/svg"><polygon points="0,0 10,10 10,0 0,10"/></svg>"#,
-            "intersects itself",
+            "1 loops enclosing no area (crossing themselves) dropped",
+        ),
+        (
+            r#"<svg xmlns="http://www.w3.org/2000/svg"><polygon points="0,0 20,10 20,0 0,20"/></svg>"#,
+            "the <polygon> at line 1: the outline crosses or touches itself near",
         ),
     ] {
         let out = import_text(svg);
@@ -188,7 +439,7 @@ fn the_shipped_dxf_imports_with_its_layer() {
         "{report}"
     );
     assert!(
-        report.contains("ignored: an entity on layer \"NOTES\""),
+        report.contains("not imported: 1 × pieces not in layer \"PART\""),
         "{report}"
     );
     let part = onejoc::part::load_part(std::path::Path::new("parts/plate_dxf.toml")).unwrap();
@@ -208,7 +459,10 @@ fn the_shipped_dxf_imports_with_its_layer() {
         .args(["import", "parts/plate.dxf"])
         .output()
         .unwrap();
-    assert!(String::from_utf8_lossy(&out.stderr).contains("an open chain"));
+    assert!(
+        String::from_utf8_lossy(&out.stderr)
+            .contains("1 × open pieces that close no loop (construction lines, open cuts), e.g. LINE handle 17 on layer \"NOTES\"")
+    );
     let dir = tempfile::tempdir().unwrap();
     let bad = dir.path().join("bad.dxf");
     std::fs::write(&bad, "this is not a dxf").unwrap();
@@ -218,24 +472,46 @@ fn the_shipped_dxf_imports_with_its_layer() {
 
 #[test]
 fn narrow_basins_from_flattened_curves_are_a_warning() {
-    // The bracket's rounded corner leaves a 1 mm facet that faces the
-    // center: a stable edge with a basin under 2°.
+    // The bracket's rounded corner, flattened to 0.05 mm, leaves a 2.1 mm
+    // facet that faces the center: a stable edge with a basin under 4°.
     let out = onejoc()
         .args(["import", "parts/bracket.svg"])
         .output()
         .unwrap();
     assert!(out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
+    let warning: Vec<&str> = err.lines().filter(|l| l.starts_with("warning")).collect();
+    assert_eq!(warning.len(), 1, "{err}");
     assert!(
-        err.contains(
-            "warning: 1 stable edge with a basin under 10°: 14.759° (edge 5, 1.02 mm, basin 1.87°)"
+        warning[0].starts_with(
+            "warning: 1 stable facet of flattened curves has a basin under 10° (narrowest 3.91°"
         ),
         "{err}"
     );
-    // A plain rectangle has none.
+    // A plain rectangle, and a thin one whose short sides have narrow
+    // basins (2 atan(10/100) = 11.4°... and 2 atan(5/100) = 5.7°): real
+    // edges, no warning.
+    for (w, h) in [(60, 30), (100, 5)] {
+        let out = import_text(&format!(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}mm" height="{h}mm" viewBox="0 0 {w} {h}"><rect x="0" y="0" width="{w}" height="{h}"/></svg>"#,
+        ));
+        assert!(out.status.success());
+        assert!(
+            !String::from_utf8_lossy(&out.stderr).contains("warning"),
+            "{w} x {h}"
+        );
+    }
+    // A flattened circle's facets make one line, not one a facet.
     let out = import_text(
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="60mm" height="30mm" viewBox="0 0 60 30"><rect x="0" y="0" width="60" height="30"/></svg>"#,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="100mm" viewBox="0 0 100 100"><circle cx="50" cy="50" r="40"/><circle cx="70" cy="50" r="5"/></svg>"#,
     );
-    assert!(out.status.success());
-    assert!(!String::from_utf8_lossy(&out.stderr).contains("warning"));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let err = String::from_utf8_lossy(&out.stderr);
+    let warning: Vec<&str> = err.lines().filter(|l| l.starts_with("warning")).collect();
+    assert_eq!(warning.len(), 1, "{err}");
+    assert!(warning[0].len() < 400, "{}", warning[0]);
 }

@@ -50,7 +50,8 @@ pub fn summary(source: &str, imp: &Imported, part: &Part, pf: Option<&PushFuncti
         ));
     }
     if let Some(pf) = pf {
-        let curve = |p: &nalgebra::Point2<f64>| imp.curve_points.contains(&(p.x.to_bits(), p.y.to_bits()));
+        let curve =
+            |p: &nalgebra::Point2<f64>| imp.curve_points.contains(&(p.x.to_bits(), p.y.to_bits()));
         let narrow: Vec<(f64, usize)> = pf
             .narrow_basins(NARROW_BASIN_DEG.to_radians())
             .into_iter()

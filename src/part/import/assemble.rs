@@ -211,7 +211,14 @@ fn bbox(r: &[P]) -> [f64; 4] {
             f64::NEG_INFINITY,
             f64::NEG_INFINITY,
         ],
-        |b, p| [b[0].min(p[0]), b[1].min(p[1]), b[2].max(p[0]), b[3].max(p[1])],
+        |b, p| {
+            [
+                b[0].min(p[0]),
+                b[1].min(p[1]),
+                b[2].max(p[0]),
+                b[3].max(p[1]),
+            ]
+        },
     )
 }
 
@@ -342,7 +349,9 @@ pub fn assemble(d: &Drawing, tol: f64) -> Assembled {
         *counts.entry("open pieces joined into loops").or_default() += joined.joined;
     }
     if joined.branches > 0 {
-        *counts.entry("branching junctions (T-joints of construction lines) resolved").or_default() += joined.branches;
+        *counts
+            .entry("lines inside an outline left out (construction lines meeting it)")
+            .or_default() += joined.branches;
     }
     a.open = joined.open;
     a.open_length = joined.open_length;
@@ -422,7 +431,9 @@ pub fn assemble(d: &Drawing, tol: f64) -> Assembled {
                 });
             if is_page && apart {
                 dropped[i] = true;
-                *counts.entry("page frames or backgrounds ignored").or_default() += 1;
+                *counts
+                    .entry("page frames or backgrounds ignored")
+                    .or_default() += 1;
             }
         }
     }
@@ -443,7 +454,7 @@ pub fn assemble(d: &Drawing, tol: f64) -> Assembled {
     // same hole drawn at two diameters; the outer one is the hole.
     for i in 0..n {
         let Some(h) = parent[i] else { continue };
-        if dropped[i] || depth[h] % 2 == 0 {
+        if dropped[i] || depth[h].is_multiple_of(2) {
             continue;
         }
         // Only a circle with nothing inside: a disc with holes of its own is
@@ -454,7 +465,9 @@ pub fn assemble(d: &Drawing, tol: f64) -> Assembled {
             && near(ci, ch, tol.max(0.002 * rh))
         {
             dropped[i] = true;
-            *counts.entry("inner circles of counterbores dropped").or_default() += 1;
+            *counts
+                .entry("inner circles of counterbores dropped")
+                .or_default() += 1;
         }
     }
 
@@ -471,7 +484,7 @@ pub fn assemble(d: &Drawing, tol: f64) -> Assembled {
         });
     }
     for i in 0..n {
-        if dropped[i] || depth[i] % 2 == 0 {
+        if dropped[i] || depth[i].is_multiple_of(2) {
             continue;
         }
         if let Some(c) = parent[i].and_then(|p| index.get(&p)) {
@@ -588,11 +601,19 @@ fn join(open: Vec<(Vec<P>, usize)>, tol: f64) -> Joined {
     let note_open = |e: usize, out: &mut Joined| {
         out.open.push(open[e].1);
         let pts = &open[e].0;
-        out.open_length += pts.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).sum::<f64>();
+        out.open_length += pts
+            .windows(2)
+            .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+            .sum::<f64>();
         let b = bbox(pts);
         out.open_bbox = Some(match out.open_bbox {
             None => b,
-            Some(o) => [o[0].min(b[0]), o[1].min(b[1]), o[2].max(b[2]), o[3].max(b[3])],
+            Some(o) => [
+                o[0].min(b[0]),
+                o[1].min(b[1]),
+                o[2].max(b[2]),
+                o[3].max(b[3]),
+            ],
         });
     };
     for (e, alive) in alive.iter().enumerate() {
@@ -600,8 +621,11 @@ fn join(open: Vec<(Vec<P>, usize)>, tol: f64) -> Joined {
             note_open(e, &mut out);
         }
     }
-    // Walk loops.
-    let mut used = vec![false; edges.len()];
+    // Walk each connected group of pieces around its outside: from its
+    // lowest-leftmost end, always taking the leftmost turn, which keeps the
+    // outside on the left (a square with a construction line across it is
+    // still the square, whichever piece the file gives first). Pieces of
+    // the group off that walk are construction lines inside the outline.
     let dir = |pts: &[P], from_end: bool| -> P {
         let (a, b) = if from_end {
             (pts[pts.len() - 2], pts[pts.len() - 1])
@@ -611,36 +635,68 @@ fn join(open: Vec<(Vec<P>, usize)>, tol: f64) -> Joined {
         let l = (b[0] - a[0]).hypot(b[1] - a[1]).max(1e-300);
         [(b[0] - a[0]) / l, (b[1] - a[1]) / l]
     };
-    for e0 in 0..edges.len() {
-        if !alive[e0] || used[e0] {
-            continue;
+    // Connected groups of live pieces (union-find over nodes).
+    let mut root: Vec<usize> = (0..nodes.len()).collect();
+    fn find(root: &mut [usize], mut k: usize) -> usize {
+        while root[k] != k {
+            root[k] = root[root[k]];
+            k = root[k];
         }
-        used[e0] = true;
-        let (start, mut cur) = edges[e0];
-        let mut chain = open[e0].0.clone();
-        let mut srcs = vec![open[e0].1];
-        let mut members = vec![e0];
-        let mut closed = start == cur;
-        while !closed && members.len() <= edges.len() {
-            let here = dir(&chain, true);
-            let next: Vec<usize> = at[cur]
+        k
+    }
+    for (e, &(a, b)) in edges.iter().enumerate() {
+        if alive[e] {
+            let (ra, rb) = (find(&mut root, a), find(&mut root, b));
+            root[ra] = rb;
+        }
+    }
+    let mut groups: HashMap<usize, Vec<usize>> = HashMap::new();
+    for (e, &(a, _)) in edges.iter().enumerate() {
+        if alive[e] {
+            let r = find(&mut root, a);
+            groups.entry(r).or_default().push(e);
+        }
+    }
+    let mut order: Vec<Vec<usize>> = groups.into_values().collect();
+    order.sort_by_key(|g| g[0]);
+    let mut used = vec![false; edges.len()];
+    for group in order {
+        let ends = group.iter().flat_map(|&e| [edges[e].0, edges[e].1]);
+        let start = ends
+            .min_by(|&x, &y| {
+                nodes[x][0]
+                    .total_cmp(&nodes[y][0])
+                    .then(nodes[x][1].total_cmp(&nodes[y][1]))
+            })
+            .unwrap_or(edges[group[0]].0);
+        let branchy = group
+            .iter()
+            .any(|&e| degree[edges[e].0] > 2 || degree[edges[e].1] > 2);
+        let mut cur = start;
+        // Arriving from below: the back direction points down.
+        let mut back: P = [0.0, -1.0];
+        let mut chain: Vec<P> = Vec::new();
+        let mut srcs = Vec::new();
+        let mut members = Vec::new();
+        let mut closed = false;
+        while members.len() < group.len() {
+            let best = at[cur]
                 .iter()
                 .copied()
                 .filter(|&e| alive[e] && !used[e])
-                .collect();
-            if next.len() > 1 {
-                out.branches += 1;
-            }
-            // Go straight on: the next piece whose first direction is
-            // closest to the current one.
-            let best = next.into_iter().max_by(|&x, &y| {
-                let dx = outgoing(&open[x].0, edges[x], cur, &dir);
-                let dy = outgoing(&open[y].0, edges[y], cur, &dir);
-                let cx = here[0] * dx[0] + here[1] * dx[1];
-                let cy = here[0] * dy[0] + here[1] * dy[1];
-                cx.total_cmp(&cy)
-            });
-            let Some(e) = best else { break };
+                .map(|e| {
+                    let d = outgoing(&open[e].0, edges[e], cur, &dir);
+                    // Counter-clockwise angle from the back direction, in
+                    // (0, 2π]: the largest is the leftmost turn.
+                    let mut t =
+                        (back[0] * d[1] - back[1] * d[0]).atan2(back[0] * d[0] + back[1] * d[1]);
+                    if t <= 1e-12 {
+                        t += std::f64::consts::TAU;
+                    }
+                    (e, t)
+                })
+                .max_by(|x, y| x.1.total_cmp(&y.1));
+            let Some((e, _)) = best else { break };
             used[e] = true;
             members.push(e);
             let mut pts = open[e].0.clone();
@@ -650,19 +706,37 @@ fn join(open: Vec<(Vec<P>, usize)>, tol: f64) -> Joined {
                 pts.reverse();
             }
             cur = if forward { b } else { a };
-            chain.extend(pts.into_iter().skip(1));
+            if chain.is_empty() {
+                chain = pts;
+            } else {
+                chain.extend(pts.into_iter().skip(1));
+            }
             srcs.push(open[e].1);
-            closed = cur == start;
+            let arrive = dir(&chain, true);
+            back = [-arrive[0], -arrive[1]];
+            if cur == start {
+                closed = true;
+                break;
+            }
         }
-        if closed {
+        if closed && chain.len() > 3 {
             chain.pop();
-            out.joined += members.len();
+            if members.len() > 1 {
+                out.joined += members.len();
+            }
             srcs.dedup();
             out.rings.push((chain, srcs));
         } else {
-            for &e in &members {
-                note_open(e, &mut out);
-            }
+            members.iter().for_each(|&e| note_open(e, &mut out));
+        }
+        // The rest of a branching group: lines inside the outline.
+        let rest: Vec<usize> = group.iter().copied().filter(|&e| !used[e]).collect();
+        if branchy && closed {
+            out.branches += rest.len();
+        }
+        for e in rest {
+            used[e] = true;
+            note_open(e, &mut out);
         }
     }
     out
@@ -710,6 +784,34 @@ mod tests {
     }
 
     #[test]
+    fn a_construction_line_across_the_outline_leaves_the_outline_whole() {
+        // A square with a diagonal from corner to corner, the diagonal first
+        // and last in the file: either way the outline is the square.
+        let sides: [&[P]; 4] = [
+            &[[0.0, 0.0], [10.0, 0.0]],
+            &[[10.0, 0.0], [10.0, 10.0]],
+            &[[10.0, 10.0], [0.0, 10.0]],
+            &[[0.0, 10.0], [0.0, 0.0]],
+        ];
+        let diagonal: &[P] = &[[0.0, 0.0], [10.0, 10.0]];
+        for first in [true, false] {
+            let mut pieces: Vec<(&[P], bool)> = sides.iter().map(|s| (*s, false)).collect();
+            if first {
+                pieces.insert(0, (diagonal, false));
+            } else {
+                pieces.push((diagonal, false));
+            }
+            let a = assemble(&drawing(&pieces), 0.01);
+            assert_eq!(a.candidates.len(), 1);
+            assert!(
+                (a.candidates[0].outline.area.abs() - 100.0).abs() < 1e-9,
+                "{first}"
+            );
+            assert_eq!(a.open.len(), 1);
+        }
+    }
+
+    #[test]
     fn duplicates_micro_loops_and_counterbores_are_cleaned() {
         let circle = |c: P, r: f64| -> Vec<P> {
             (0..64)
@@ -735,7 +837,10 @@ mod tests {
         assert_eq!(a.candidates.len(), 1, "{:?}", a.cleaned);
         assert_eq!(a.candidates[0].holes.len(), 1);
         let h = &a.candidates[0].holes[0];
-        assert!((h.width() - 12.0).abs() < 0.01, "the outer circle is the hole");
+        assert!(
+            (h.width() - 12.0).abs() < 0.01,
+            "the outer circle is the hole"
+        );
         let said = a.cleaned.join("; ");
         assert!(said.contains("1 duplicated entities removed"), "{said}");
         assert!(said.contains("1 micro-loops dropped"), "{said}");
@@ -744,7 +849,8 @@ mod tests {
 
     #[test]
     fn separate_outlines_are_separate_candidates_and_islands_are_parts() {
-        let r = |x: f64, y: f64, w: f64, h: f64| vec![[x, y], [x + w, y], [x + w, y + h], [x, y + h]];
+        let r =
+            |x: f64, y: f64, w: f64, h: f64| vec![[x, y], [x + w, y], [x + w, y + h], [x, y + h]];
         let d = drawing(&[
             (&r(0.0, 0.0, 100.0, 100.0), true),
             (&r(10.0, 10.0, 80.0, 80.0), true),

@@ -8,9 +8,9 @@ use std::collections::HashMap;
 
 use dxf::entities::{Entity, EntityType};
 
+use super::ImportOptions;
 use super::assemble::{Drawing, Source};
 use super::flatten::{self, P};
-use super::ImportOptions;
 
 /// Deepest nesting of block references followed (a block that inserts
 /// itself would never end).
@@ -152,7 +152,8 @@ pub fn read(bytes: &[u8], o: &ImportOptions) -> Result<Drawing, String> {
         }
     };
     let k = unit * o.scale;
-    let blocks: HashMap<&str, &dxf::Block> = drawing.blocks().map(|b| (b.name.as_str(), b)).collect();
+    let blocks: HashMap<&str, &dxf::Block> =
+        drawing.blocks().map(|b| (b.name.as_str(), b)).collect();
     let scale = [k, 0.0, 0.0, k, 0.0, 0.0];
     let mut budget = MAX_EXPANDED;
     for e in drawing.entities() {
@@ -160,7 +161,16 @@ pub fn read(bytes: &[u8], o: &ImportOptions) -> Result<Drawing, String> {
             d.skip("entities in paper space (frames, title blocks)");
             continue;
         }
-        entity(e, &scale, &blocks, 0, None, o.tolerance, &mut budget, &mut d);
+        entity(
+            e,
+            &scale,
+            &blocks,
+            0,
+            None,
+            o.tolerance,
+            &mut budget,
+            &mut d,
+        );
     }
     Ok(d)
 }
@@ -248,11 +258,18 @@ fn entity(
             let Some(m) = ocs(&c.normal) else {
                 return d.skip("entities not in the XY plane");
             };
-            if !(c.radius > 0.0) {
+            if c.radius.is_nan() || c.radius <= 0.0 {
                 return d.skip("circles of zero radius");
             }
             let mut v = vec![[c.center.x + c.radius, c.center.y]];
-            flatten::arc(&mut v, [c.center.x, c.center.y], c.radius, 0.0, std::f64::consts::TAU, tol);
+            flatten::arc(
+                &mut v,
+                [c.center.x, c.center.y],
+                c.radius,
+                0.0,
+                std::f64::consts::TAU,
+                tol,
+            );
             v.pop();
             let interior = vec![true; v.len()];
             emit(v, &interior, true, &compose(t, &m), d);
@@ -367,7 +384,7 @@ fn entity(
                 v.pop();
             }
             let mut interior = vec![!fit; v.len()];
-            if !(closed || ends_meet) && !interior.is_empty() {
+            if !(closed || ends_meet || interior.is_empty()) {
                 interior[0] = false;
                 let n = interior.len();
                 interior[n - 1] = false;
@@ -385,8 +402,16 @@ fn entity(
                 return d.skip("entities not in the XY plane");
             };
             let (sx, sy) = (
-                if ins.x_scale_factor == 0.0 { 1.0 } else { ins.x_scale_factor },
-                if ins.y_scale_factor == 0.0 { 1.0 } else { ins.y_scale_factor },
+                if ins.x_scale_factor == 0.0 {
+                    1.0
+                } else {
+                    ins.x_scale_factor
+                },
+                if ins.y_scale_factor == 0.0 {
+                    1.0
+                } else {
+                    ins.y_scale_factor
+                },
             );
             let (s, c) = ins.rotation.to_radians().sin_cos();
             let cols = ins.column_count.max(1) as usize;
@@ -410,7 +435,16 @@ fn entity(
                     ];
                     let m2 = compose(t, &compose(&m, &local));
                     for be in &b.entities {
-                        entity(be, &m2, blocks, depth + 1, Some(&ins.name), tol_mm, budget, d);
+                        entity(
+                            be,
+                            &m2,
+                            blocks,
+                            depth + 1,
+                            Some(&ins.name),
+                            tol_mm,
+                            budget,
+                            d,
+                        );
                     }
                 }
             }

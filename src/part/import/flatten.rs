@@ -129,9 +129,7 @@ fn split(
     };
     let m = 0.5 * (a + b);
     let pm = f(m);
-    let flat = off(pm) <= tol
-        && off(f(0.5 * (a + m))) <= tol
-        && off(f(0.5 * (m + b))) <= tol;
+    let flat = off(pm) <= tol && off(f(0.5 * (a + m))) <= tol && off(f(0.5 * (m + b))) <= tol;
     if flat || depth >= 24 || out.len() - start >= MAX_POINTS_PER_CURVE {
         out.push(pb);
     } else {
@@ -180,8 +178,9 @@ pub fn nurbs_point(cp: &[P], w: &[f64], knots: &[f64], p: usize, t: f64) -> P {
             } else {
                 (t - knots[i]) / den
             };
-            for c in 0..3 {
-                d[j][c] = (1.0 - a) * d[j - 1][c] + a * d[j][c];
+            let prev = d[j - 1];
+            for (x, p) in d[j].iter_mut().zip(prev) {
+                *x = (1.0 - a) * p + a * *x;
             }
         }
     }
@@ -196,7 +195,14 @@ pub fn nurbs_point(cp: &[P], w: &[f64], knots: &[f64], p: usize, t: f64) -> P {
 /// Points of a NURBS curve after its start, or `None` when its data do not
 /// define one (too few knots, a knot vector that decreases, a degree out of
 /// range).
-pub fn nurbs(out: &mut Vec<P>, cp: &[P], w: &[f64], knots: &[f64], p: usize, tol: f64) -> Option<P> {
+pub fn nurbs(
+    out: &mut Vec<P>,
+    cp: &[P],
+    w: &[f64],
+    knots: &[f64],
+    p: usize,
+    tol: f64,
+) -> Option<P> {
     let n = cp.len();
     if p == 0 || p > 11 || n <= p || knots.len() != n + p + 1 {
         return None;
@@ -259,13 +265,23 @@ mod tests {
         let f = |t: f64| {
             let u = 1.0 - t;
             [
-                u * u * u * p0[0] + 3.0 * u * u * t * p1[0] + 3.0 * u * t * t * p2[0] + t * t * t * p3[0],
-                u * u * u * p0[1] + 3.0 * u * u * t * p1[1] + 3.0 * u * t * t * p2[1] + t * t * t * p3[1],
+                u * u * u * p0[0]
+                    + 3.0 * u * u * t * p1[0]
+                    + 3.0 * u * t * t * p2[0]
+                    + t * t * t * p3[0],
+                u * u * u * p0[1]
+                    + 3.0 * u * u * t * p1[1]
+                    + 3.0 * u * t * t * p2[1]
+                    + t * t * t * p3[1],
             ]
         };
         let d = deviation(&v, &f);
         assert!(d <= tol, "cubic deviates {d}");
-        assert!(d > tol / 10.0, "cubic far finer than asked: {d} ({} points)", v.len());
+        assert!(
+            d > tol / 10.0,
+            "cubic far finer than asked: {d} ({} points)",
+            v.len()
+        );
 
         let mut v = vec![[30.0, 0.0]];
         arc(&mut v, [0.0, 0.0], 30.0, 0.0, 5.0, tol);
@@ -274,7 +290,15 @@ mod tests {
 
         let (c, major, ratio) = ([5.0, 5.0], [40.0, 10.0], 0.3);
         let mut v = vec![[45.0, 15.0]];
-        ellipse(&mut v, c, major, [-major[1] * ratio, major[0] * ratio], 0.0, 6.0, tol);
+        ellipse(
+            &mut v,
+            c,
+            major,
+            [-major[1] * ratio, major[0] * ratio],
+            0.0,
+            6.0,
+            tol,
+        );
         let e = |t: f64| {
             let t = 6.0 * t;
             [

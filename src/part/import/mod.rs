@@ -193,7 +193,13 @@ pub fn survey(bytes: &[u8], format: Format, o: &ImportOptions) -> Result<Survey,
             let mut known: Vec<&str> = drawing
                 .sources
                 .iter()
-                .filter_map(|s| if what == "layer" { s.layer.as_deref() } else { s.names.first().map(String::as_str) })
+                .filter_map(|s| {
+                    if what == "layer" {
+                        s.layer.as_deref()
+                    } else {
+                        s.names.first().map(String::as_str)
+                    }
+                })
                 .collect();
             known.sort_unstable();
             known.dedup();
@@ -247,7 +253,8 @@ pub fn list_text(listed: &[Listed]) -> String {
             l.holes,
             l.what,
             match &l.layer {
-                Some(layer) if !l.what.contains(&format!("{layer:?}")) => format!(" (in {layer:?})"),
+                Some(layer) if !l.what.contains(&format!("{layer:?}")) =>
+                    format!(" (in {layer:?})"),
                 _ => String::new(),
             }
         ));
@@ -256,7 +263,11 @@ pub fn list_text(listed: &[Listed]) -> String {
 }
 
 fn round6(p: P) -> P {
-    [(p[0] * 1e6).round() / 1e6, (p[1] * 1e6).round() / 1e6]
+    // `+ 0.0` turns -0 into 0.
+    [
+        (p[0] * 1e6).round() / 1e6 + 0.0,
+        (p[1] * 1e6).round() / 1e6 + 0.0,
+    ]
 }
 
 /// Import a drawing: the part, or an error that says what to do.
@@ -354,12 +365,18 @@ pub fn import(bytes: &[u8], format: Format, o: &ImportOptions) -> Result<Importe
                 "{source}: the outline crosses or touches itself near {}; fix the drawing there{}",
                 at(&outline, *a),
                 if c.outline.srcs.len() > 1 {
-                    format!(" (the loop was joined from {} pieces; a smaller --tolerance keeps close ends apart)", c.outline.srcs.len())
+                    format!(
+                        " (the loop was joined from {} pieces; a smaller --tolerance keeps close ends apart)",
+                        c.outline.srcs.len()
+                    )
                 } else {
                     String::new()
                 }
             ),
-            G::BadHole { hole, why } => format!("{}: this hole is not a valid outline: {why}", what(&c.holes[*hole])),
+            G::BadHole { hole, why } => format!(
+                "{}: this hole is not a valid outline: {why}",
+                what(&c.holes[*hole])
+            ),
             G::HoleOutside { hole } => format!(
                 "{}: this hole touches or crosses the outline ({source}) or another hole; a part needs material around each hole",
                 what(&c.holes[*hole])
@@ -373,14 +390,14 @@ pub fn import(bytes: &[u8], format: Format, o: &ImportOptions) -> Result<Importe
         .skipped
         .iter()
         .map(|(what, n)| format!("{n} × {what}"))
-        .chain((s.assembled.open.len() > 0).then(|| {
+        .chain((!s.assembled.open.is_empty()).then(|| {
             format!(
                 "{} × open pieces that close no loop (construction lines, open cuts), e.g. {}",
                 s.assembled.open.len(),
                 s.drawing.sources[s.assembled.open[0]].what
             )
         }))
-        .chain((n > 1 && o.pick.is_none()).then(|| format!("{} × other closed outlines", n - 1)))
+        .chain((n > 1).then(|| format!("{} × other closed outlines (--list shows them)", n - 1)))
         .collect();
     Ok(Imported {
         outline,

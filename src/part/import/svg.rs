@@ -10,9 +10,9 @@ use resvg::usvg;
 use usvg::roxmltree;
 use usvg::tiny_skia_path::PathSegment;
 
+use super::ImportOptions;
 use super::assemble::{Drawing, Source};
 use super::flatten::{self, P};
-use super::ImportOptions;
 
 const SHAPES: [&str; 8] = [
     "path", "rect", "circle", "ellipse", "line", "polyline", "polygon", "use",
@@ -72,6 +72,19 @@ pub fn read(text: &str, o: &ImportOptions) -> Result<Drawing, String> {
             })
             .collect();
         let line = xml.text_pos_at(n.range().start).row;
+        // usvg draws a path up to its first error; a CAD import must not
+        // take half an outline for the part.
+        if tag == "path"
+            && let Some(data) = n.attribute("d")
+            && let Some(Err(e)) = svgtypes::PathParser::from(data).find(|s| s.is_err())
+        {
+            return Err(format!(
+                "the <path>{} at line {line} has bad path data ({e}); fix or re-export the drawing",
+                n.attribute("id")
+                    .map(|i| format!(" id=\"{i}\""))
+                    .unwrap_or_default()
+            ));
+        }
         let id = match n.attribute("id") {
             Some(id) if !id.is_empty() => id.to_string(),
             _ => {
@@ -96,62 +109,153 @@ pub fn read(text: &str, o: &ImportOptions) -> Result<Drawing, String> {
             },
         );
     }
-    let (vb, width_attr) = (
-        root.attribute("viewBox").and_then(parse_view_box),
+    let vb = root.attribute("viewBox").and_then(parse_view_box);
+    let (width_attr, height_attr) = (
         root.attribute("width").map(str::to_string),
+        root.attribute("height").map(str::to_string),
     );
+    // With a viewBox, the canvas is made the viewBox itself (usvg would
+    // fit the viewBox into width and height, and a missing height is 100%
+    // of something else): user units come out as they are, and the scale
+    // to mm is worked out here from what the file says.
+    let mut edits: Vec<(std::ops::Range<usize>, String)> =
+        inserts.into_iter().map(|(at, s)| (at..at, s)).collect();
+    if let Some(v) = vb {
+        for at in root.attributes() {
+            if matches!(at.name(), "width" | "height" | "preserveAspectRatio") {
+                edits.push((at.range(), String::new()));
+            }
+        }
+        let start = root.range().start + 1;
+        let len = text[start..]
+            .find(|c: char| c.is_whitespace() || c == '/' || c == '>')
+            .unwrap_or(0);
+        edits.push((
+            start + len..start + len,
+            format!(
+                " width=\"{}\" height=\"{}\" preserveAspectRatio=\"none\"",
+                v[2], v[3]
+            ),
+        ));
+    }
     drop(xml);
+    edits.sort_by_key(|(r, _)| std::cmp::Reverse(r.start));
     let mut named = text.to_string();
-    inserts.sort_by_key(|(at, _)| std::cmp::Reverse(*at));
-    for (at, s) in inserts {
-        named.insert_str(at, &s);
+    for (r, s) in edits {
+        named.replace_range(r, &s);
     }
 
     let dpi = o.dpi.unwrap_or(96.0);
-    let opt = usvg::Options {
-        dpi: dpi as f32,
-        ..Default::default()
-    };
-    let tree = usvg::Tree::from_str(&named, &opt).map_err(|e| format!("cannot read the SVG: {e}"))?;
+    let tree = usvg::Tree::from_str(&named, &usvg::Options::default())
+        .map_err(|e| format!("cannot read the SVG: {e}"))?;
     let size = tree.size();
 
-    // Canvas pixels to millimetres.
-    let absolute = width_attr.as_deref().and_then(absolute_unit);
-    let mm_per_px = match (o.units, absolute) {
+    // User units to millimetres.
+    let px = 25.4 / dpi;
+    let px_said = if o.dpi.is_some() {
+        format!("{dpi} px per inch (--dpi)")
+    } else {
+        "96 px per inch (CSS)".to_string()
+    };
+    let guess = "if the part's size is wrong, give --units mm (user units are mm), --units in, or --dpi 72 (Illustrator)";
+    let length = |a: &Option<String>| a.as_deref().and_then(length_mm);
+    let mm_per_user = match (o.units, vb) {
         (Some(u), _) => {
-            let px_per_user = vb.map_or(1.0, |v| f64::from(size.width()) / v[2]);
             d.notes.push(format!(
                 "one SVG user unit taken as one {} (--units)",
                 u.name()
             ));
-            u.mm() / px_per_user
+            u.mm()
         }
-        (None, Some(unit)) => {
-            d.notes.push(format!(
-                "units from the drawing's width=\"{}\" ({unit})",
-                width_attr.as_deref().unwrap_or("")
-            ));
-            25.4 / dpi
-        }
+        (None, Some(v)) => match (length(&width_attr), length(&height_attr)) {
+            (Some((w, true)), _) => {
+                d.notes.push(format!(
+                    "units from the drawing's width=\"{}\" over its viewBox width {}",
+                    width_attr.as_deref().unwrap_or(""),
+                    v[2]
+                ));
+                w / v[2]
+            }
+            (_, Some((h, true))) => {
+                d.notes.push(format!(
+                    "units from the drawing's height=\"{}\" over its viewBox height {}",
+                    height_attr.as_deref().unwrap_or(""),
+                    v[3]
+                ));
+                h / v[3]
+            }
+            (Some((w, false)), _) => {
+                d.notes.push(format!(
+                    "the SVG does not say its size in mm or inches (width=\"{}\"): its pixels read at {px_said}; {guess}",
+                    width_attr.as_deref().unwrap_or("")
+                ));
+                w * px / v[2]
+            }
+            _ => {
+                d.notes.push(format!(
+                    "the SVG does not say its size in mm or inches ({}): one user unit read as one pixel at {px_said}; {guess}",
+                    match &width_attr {
+                        Some(w) => format!("width=\"{w}\""),
+                        None => "no width".into(),
+                    }
+                ));
+                px
+            }
+        },
         (None, None) => {
-            let said = match &width_attr {
-                Some(w) => format!("its width=\"{w}\" has no absolute unit"),
-                None => "it has no width".into(),
-            };
             d.notes.push(format!(
-                "the SVG does not say its size in mm or inches ({said}): read at {dpi} px per inch{}; if the part's size is wrong, give --units mm (user units are mm), --units in, or --dpi 72 (Illustrator)",
-                if o.dpi.is_some() { " (--dpi)" } else { " (CSS pixels)" }
+                "the SVG has no viewBox: its coordinates are pixels, read at {px_said}{}",
+                if length(&width_attr).is_some_and(|(_, abs)| abs) {
+                    String::new()
+                } else {
+                    format!("; {guess}")
+                }
             ));
-            25.4 / dpi
+            px
         }
     };
-    let k = mm_per_px * o.scale;
-    let w = f64::from(size.width()) * k;
-    let h = f64::from(size.height()) * k;
-    d.page = Some([0.0, -h, w, 0.0]);
-    let root = tree.root();
-    walk(root, root.transform(), &mut Vec::new(), None, &elements, k, o.tolerance, &mut d);
+    let k = mm_per_user * o.scale;
+    let (origin, page) = match vb {
+        Some(v) => ([v[0], v[1]], [v[0], v[1], v[0] + v[2], v[1] + v[3]]),
+        None => (
+            [0.0, 0.0],
+            [0.0, 0.0, f64::from(size.width()), f64::from(size.height())],
+        ),
+    };
+    d.page = Some([page[0] * k, -page[3] * k, page[2] * k, -page[1] * k]);
+    // The root group carries translate(-x, -y) of the viewBox: undo it.
+    let base = usvg::Transform::from_translate(origin[0] as f32, origin[1] as f32);
+    walk(
+        tree.root(),
+        base,
+        &mut Vec::new(),
+        None,
+        &elements,
+        k,
+        o.tolerance,
+        &mut d,
+    );
     Ok(d)
+}
+
+/// A length in mm (`true`) or in pixels (`false`, unitless or `px`);
+/// `None` for percentages and the unreadable.
+fn length_mm(w: &str) -> Option<(f64, bool)> {
+    let w = w.trim();
+    for (u, mm) in [
+        ("mm", 1.0),
+        ("cm", 10.0),
+        ("in", 25.4),
+        ("pt", 25.4 / 72.0),
+        ("pc", 25.4 / 6.0),
+        ("Q", 0.25),
+    ] {
+        if let Some(n) = w.strip_suffix(u).and_then(|n| n.trim().parse::<f64>().ok()) {
+            return (n.is_finite() && n > 0.0).then_some((n * mm, true));
+        }
+    }
+    let n: f64 = w.strip_suffix("px").unwrap_or(w).trim().parse().ok()?;
+    (n.is_finite() && n > 0.0).then_some((n, false))
 }
 
 fn parse_view_box(v: &str) -> Option<[f64; 4]> {
@@ -163,15 +267,8 @@ fn parse_view_box(v: &str) -> Option<[f64; 4]> {
     (n.len() == 4 && n[2] > 0.0 && n[3] > 0.0).then(|| [n[0], n[1], n[2], n[3]])
 }
 
-/// The absolute unit a length is written in, if any.
-fn absolute_unit(w: &str) -> Option<&'static str> {
-    let w = w.trim();
-    ["mm", "cm", "in", "pt", "pc", "Q"]
-        .into_iter()
-        .find(|u| w.ends_with(u) && w[..w.len() - u.len()].trim().parse::<f64>().is_ok())
-}
-
 /// Walk the tree composing each group's transform, as a renderer does.
+#[allow(clippy::too_many_arguments)]
 fn walk(
     g: &usvg::Group,
     t: usvg::Transform,
@@ -193,7 +290,16 @@ fn walk(
                 // the <use> element's.
                 let is_use = elements.get(child.id()).is_some_and(|e| e.tag == "use");
                 let used = if is_use { Some(child.id()) } else { used };
-                walk(child, t.pre_concat(child.transform()), groups, used, elements, k, tol, d);
+                walk(
+                    child,
+                    t.pre_concat(child.transform()),
+                    groups,
+                    used,
+                    elements,
+                    k,
+                    tol,
+                    d,
+                );
                 if pushed {
                     groups.pop();
                 }
