@@ -185,5 +185,56 @@ fn uncertain(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, analyze, bfs, backchain, process, uncertain);
+/// CAD import (issue 17): real drawings, and a perforated plate of 20,000
+/// holes (the hole checks and the loop nesting are near-linear).
+fn import(c: &mut Criterion) {
+    use onejoc::part::import::{Format, ImportOptions, import};
+    let o = ImportOptions::default();
+    for (name, path, format) in [
+        ("bracket_svg", "parts/bracket.svg", Format::Svg),
+        (
+            "prusa_front_plate_dxf",
+            "tests/cad/prusa/MK3-front-plate.dxf",
+            Format::Dxf,
+        ),
+        (
+            "boxes_rectangular_wall_svg",
+            "tests/cad/boxes.py/RectangularWall.svg",
+            Format::Svg,
+        ),
+    ] {
+        let bytes = std::fs::read(path).unwrap();
+        let o = ImportOptions {
+            pick: (name == "boxes_rectangular_wall_svg").then_some(1),
+            ..o.clone()
+        };
+        c.bench_function(&format!("import/{name}"), |b| {
+            b.iter(|| import(&bytes, format, &o).unwrap())
+        });
+    }
+    let mut svg = String::from(
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="1000mm" height="500mm" viewBox="0 0 1000 500"><rect width="1000" height="500" fill="none" stroke="black"/>"#,
+    );
+    for i in 0..200 {
+        for j in 0..100 {
+            svg.push_str(&format!(
+                r#"<circle cx="{:.2}" cy="{:.2}" r="1.5" fill="none" stroke="black"/>"#,
+                5.0 + i as f64 * 4.95,
+                5.0 + j as f64 * 4.9
+            ));
+        }
+    }
+    svg.push_str("</svg>");
+    let mut g = c.benchmark_group("import_large");
+    g.sample_size(10);
+    g.bench_function("perforated_plate_20k_holes", |b| {
+        b.iter(|| {
+            let imp = import(svg.as_bytes(), Format::Svg, &o).unwrap();
+            assert_eq!(imp.holes.len(), 20_000);
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, analyze, bfs, backchain, process, uncertain, import);
 criterion_main!(benches);

@@ -67,12 +67,13 @@ impl Part {
             polygon::signed_area(&outline).abs(),
             outer_centroid.coords * polygon::signed_area(&outline).abs(),
         );
+        let mut checker = validate::HoleChecker::new(&outline, holes.len());
         for (k, h) in holes.iter().enumerate() {
             let (hp, hc) = validate::validate_outline(h).map_err(|e| GeometryError::BadHole {
                 hole: k,
                 why: e.to_string(),
             })?;
-            validate::check_hole(&outline, &hole_pts, &hp, k)?;
+            checker.add(hp.clone(), k)?;
             let a = polygon::signed_area(&hp).abs();
             area -= a;
             moment -= hc.coords * a;

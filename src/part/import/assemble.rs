@@ -273,9 +273,12 @@ fn shape_key(pts: &[P], closed: bool, tol: f64) -> Vec<(i64, i64)> {
     let q = |p: &P| ((p[0] / tol).round() as i64, (p[1] / tol).round() as i64);
     let mut v: Vec<(i64, i64)> = pts.iter().map(q).collect();
     if closed {
-        let best = |v: &Vec<(i64, i64)>| {
-            let n = v.len();
-            (0..n)
+        // Start at the smallest point (each of them, when it repeats), in
+        // both directions: the smallest sequence is the key.
+        let best = |v: &[(i64, i64)]| {
+            let m = v.iter().min().copied();
+            (0..v.len())
+                .filter(|&i| Some(v[i]) == m)
                 .map(|s| {
                     let mut r = v[s..].to_vec();
                     r.extend_from_slice(&v[..s]);
@@ -284,15 +287,6 @@ fn shape_key(pts: &[P], closed: bool, tol: f64) -> Vec<(i64, i64)> {
                 .min()
                 .unwrap_or_default()
         };
-        if v.len() > 64 {
-            // Long rings: start at the smallest point only (cheap and enough
-            // for exact duplicates).
-            let s = (0..v.len()).min_by_key(|&i| v[i]).unwrap_or(0);
-            v.rotate_left(s);
-            let mut w = v.clone();
-            w[1..].reverse();
-            return v.min(w);
-        }
         let a = best(&v);
         v.reverse();
         a.min(best(&v))
@@ -300,6 +294,80 @@ fn shape_key(pts: &[P], closed: bool, tol: f64) -> Vec<(i64, i64)> {
         let mut w = v.clone();
         w.reverse();
         v.min(w)
+    }
+}
+
+/// Boxes filed by the cells of a grid they cover, for finding what lies
+/// around a point without looking at everything; boxes spanning too many
+/// cells are kept in one list that every query sees.
+struct BoxGrid {
+    origin: P,
+    cell: f64,
+    cells: HashMap<(i64, i64), Vec<usize>>,
+    big: Vec<usize>,
+}
+
+impl BoxGrid {
+    fn new(boxes: &[[f64; 4]]) -> BoxGrid {
+        let all = boxes.iter().fold(
+            [
+                f64::INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::NEG_INFINITY,
+            ],
+            |b, r| {
+                [
+                    b[0].min(r[0]),
+                    b[1].min(r[1]),
+                    b[2].max(r[2]),
+                    b[3].max(r[3]),
+                ]
+            },
+        );
+        let size = (all[2] - all[0]).max(all[3] - all[1]);
+        let per_side = (boxes.len() as f64).sqrt().ceil().clamp(1.0, 4096.0);
+        let mut g = BoxGrid {
+            origin: [all[0], all[1]],
+            cell: if size.is_finite() && size > 0.0 {
+                size / per_side
+            } else {
+                1.0
+            },
+            cells: HashMap::new(),
+            big: Vec::new(),
+        };
+        for (i, b) in boxes.iter().enumerate() {
+            let (x0, y0) = g.at([b[0], b[1]]);
+            let (x1, y1) = g.at([b[2], b[3]]);
+            if (x1 - x0 + 1).saturating_mul(y1 - y0 + 1) > 64 {
+                g.big.push(i);
+            } else {
+                for x in x0..=x1 {
+                    for y in y0..=y1 {
+                        g.cells.entry((x, y)).or_default().push(i);
+                    }
+                }
+            }
+        }
+        g
+    }
+
+    fn at(&self, p: P) -> (i64, i64) {
+        (
+            ((p[0] - self.origin[0]) / self.cell).floor() as i64,
+            ((p[1] - self.origin[1]) / self.cell).floor() as i64,
+        )
+    }
+
+    /// The boxes that may hold `p`.
+    fn around(&self, p: P) -> impl Iterator<Item = usize> + '_ {
+        self.cells
+            .get(&self.at(p))
+            .into_iter()
+            .flatten()
+            .chain(self.big.iter())
+            .copied()
     }
 }
 
@@ -379,35 +447,51 @@ pub fn assemble(d: &Drawing, tol: f64) -> Assembled {
         }
     });
     rings.sort_by(|a, b| b.area.abs().total_cmp(&a.area.abs()));
+    // Loops drawn twice have the same box within the tolerance: look for
+    // them among the loops whose box corners fall in neighbouring cells.
     let mut unique: Vec<Ring> = Vec::with_capacity(rings.len());
+    let mut seen_boxes: HashMap<[i64; 4], Vec<usize>> = HashMap::new();
+    let q = |v: f64| (v / (2.0 * tol)).floor() as i64;
     'next: for r in rings {
-        for u in unique.iter().rev() {
-            if (u.area.abs() - r.area.abs()).abs() > 1e-3 * u.area.abs() + tol * tol {
-                break;
-            }
-            if (0..4).all(|k| (u.bbox[k] - r.bbox[k]).abs() <= tol) {
-                *counts.entry("duplicated loops removed").or_default() += 1;
-                continue 'next;
+        let k = r.bbox.map(q);
+        for dx in 0..81 {
+            let d = [dx % 3, dx / 3 % 3, dx / 9 % 3, dx / 27 % 3].map(|v| v as i64 - 1);
+            let key = [k[0] + d[0], k[1] + d[1], k[2] + d[2], k[3] + d[3]];
+            for &u in seen_boxes.get(&key).into_iter().flatten() {
+                let u: &Ring = &unique[u];
+                if (u.area.abs() - r.area.abs()).abs() <= 1e-3 * u.area.abs() + tol * tol
+                    && (0..4).all(|k| (u.bbox[k] - r.bbox[k]).abs() <= tol)
+                {
+                    *counts.entry("duplicated loops removed").or_default() += 1;
+                    continue 'next;
+                }
             }
         }
+        seen_boxes.entry(k).or_default().push(unique.len());
         unique.push(r);
     }
     let rings = unique;
 
-    // 4. Nesting: each loop's parent is the smallest loop around it.
+    // 4. Nesting: each loop's parent is the smallest loop around it (the
+    // loops are sorted largest first: the last one that contains it).
     let n = rings.len();
+    let grid = BoxGrid::new(&rings.iter().map(|r| r.bbox).collect::<Vec<_>>());
     let mut parent: Vec<Option<usize>> = vec![None; n];
     for i in 0..n {
-        for j in (0..i).rev() {
-            if contains(&rings[j], &rings[i]) {
-                parent[i] = Some(j);
-                break;
-            }
-        }
+        parent[i] = grid
+            .around(rings[i].pts[0])
+            .filter(|&j| j < i && contains(&rings[j], &rings[i]))
+            .max();
     }
     let mut depth = vec![0usize; n];
     for i in 0..n {
         depth[i] = parent[i].map_or(0, |p| depth[p] + 1);
+    }
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for (i, p) in parent.iter().enumerate() {
+        if let Some(p) = p {
+            children[*p].push(i);
+        }
     }
 
     // 5. A page-sized frame or background with the drawing on it is not a
@@ -423,9 +507,8 @@ pub fn assemble(d: &Drawing, tol: f64) -> Assembled {
             let rect = (r.area.abs() - r.width() * r.height()).abs() <= 1e-6 * r.area.abs();
             let is_page = rect && (0..4).all(|k| (r.bbox[k] - page[k]).abs() <= slack);
             let paint = |s: usize| (d.sources[s].filled, d.sources[s].stroked);
-            let children: Vec<usize> = (0..n).filter(|&j| parent[j] == Some(i)).collect();
-            let apart = !children.is_empty()
-                && children.iter().all(|&j| {
+            let apart = !children[i].is_empty()
+                && children[i].iter().all(|&j| {
                     let (a, b) = (r.srcs[0], rings[j].srcs[0]);
                     a != b && paint(a) != paint(b)
                 });
@@ -459,7 +542,7 @@ pub fn assemble(d: &Drawing, tol: f64) -> Assembled {
         }
         // Only a circle with nothing inside: a disc with holes of its own is
         // an island (a part lying in the hole), not a counterbore.
-        let leaf = !parent.contains(&Some(i));
+        let leaf = children[i].is_empty();
         if let (true, Some((ci, _)), Some((ch, rh))) =
             (leaf, rings[i].circle(tol), rings[h].circle(tol))
             && near(ci, ch, tol.max(0.002 * rh))

@@ -45,6 +45,14 @@ pub fn read(text: &str, o: &ImportOptions) -> Result<Drawing, String> {
     }
     let mut d = Drawing::default();
 
+    // Lines by byte offset (roxmltree's own lookup scans from the start).
+    let newlines: Vec<usize> = text
+        .bytes()
+        .enumerate()
+        .filter(|(_, b)| *b == b'\n')
+        .map(|(i, _)| i)
+        .collect();
+    let line_of = |at: usize| newlines.partition_point(|&nl| nl < at) as u32 + 1;
     // First pass: names and lines, and what is not geometry.
     let mut elements: HashMap<String, Element> = HashMap::new();
     let mut inserts: Vec<(usize, String)> = Vec::new();
@@ -71,7 +79,7 @@ pub fn read(text: &str, o: &ImportOptions) -> Result<Drawing, String> {
                 id.into_iter().chain(label)
             })
             .collect();
-        let line = xml.text_pos_at(n.range().start).row;
+        let line = line_of(n.range().start);
         // usvg draws a path up to its first error; a CAD import must not
         // take half an outline for the part.
         if tag == "path"
@@ -139,11 +147,19 @@ pub fn read(text: &str, o: &ImportOptions) -> Result<Drawing, String> {
         ));
     }
     drop(xml);
-    edits.sort_by_key(|(r, _)| std::cmp::Reverse(r.start));
-    let mut named = text.to_string();
+    // Apply the edits in one pass (they do not overlap).
+    edits.sort_by_key(|(r, _)| (r.start, r.end));
+    let mut named = String::with_capacity(text.len() + 32 * edits.len());
+    let mut at = 0;
     for (r, s) in edits {
-        named.replace_range(r, &s);
+        if r.start < at {
+            continue;
+        }
+        named.push_str(&text[at..r.start]);
+        named.push_str(&s);
+        at = r.end;
     }
+    named.push_str(&text[at..]);
 
     let dpi = o.dpi.unwrap_or(96.0);
     let tree = usvg::Tree::from_str(&named, &usvg::Options::default())
