@@ -95,15 +95,18 @@ pub(crate) fn validate_outline(
     }
     // Merge collinear consecutive vertices; a vertex where the outline turns
     // back along the same line is a degenerate self-overlap.
+    // In passes, each linear in the vertices (removing one at a time and
+    // starting over is quadratic: a flattened curve of 500,000 nearly
+    // collinear points never finished).
     let mut keep: Vec<usize> = (0..n).collect();
     loop {
         let m = keep.len();
         if m < 3 {
             return Err(GeometryError::Collinear);
         }
-        let mut removed = None;
+        let mut out: Vec<usize> = Vec::with_capacity(m);
         for k in 0..m {
-            let a = pts[keep[(k + m - 1) % m]];
+            let a = pts[out.last().copied().unwrap_or(keep[(k + m - 1) % m])];
             let b = pts[keep[k]];
             let c = pts[keep[(k + 1) % m]];
             let (u, v) = (b - a, c - b);
@@ -114,15 +117,14 @@ pub(crate) fn validate_outline(
                     }
                     return Err(GeometryError::Spike { index: keep[k] });
                 }
-                removed = Some(k);
-                break;
+                continue;
             }
+            out.push(keep[k]);
         }
-        match removed {
-            Some(k) => {
-                keep.remove(k);
-            }
-            None => break,
+        let done = out.len() == m;
+        keep = out;
+        if done {
+            break;
         }
     }
     let mut outline: Vec<Point2<f64>> = keep.iter().map(|&i| pts[i]).collect();
