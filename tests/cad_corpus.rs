@@ -84,6 +84,17 @@ fn real_drawings_import_right_or_are_refused_with_the_fix() {
         }
     }
     let n = corpus.file.len();
+    // Every drawing vendored here has its expectation.
+    for d in std::fs::read_dir(&dir).unwrap().flatten() {
+        for f in std::fs::read_dir(d.path()).into_iter().flatten().flatten() {
+            let p = f.path();
+            if Format::of(&p).is_some() {
+                let rel = p.strip_prefix(&dir).unwrap().to_string_lossy().replace('\\', "/");
+                assert!(files.contains(&rel), "{rel} is not in corpus.toml");
+            }
+        }
+    }
+    let parts = corpus.file.iter().filter(|e| e.part.is_some()).count();
     assert!(files.len() >= 40, "{} files", files.len());
     assert!(projects.len() >= 8, "{projects:?}");
     assert!(
@@ -97,7 +108,8 @@ fn real_drawings_import_right_or_are_refused_with_the_fix() {
         refused_instead.join("\n")
     );
     eprintln!(
-        "{right} of {n} right ({} files, {} projects); refused instead: {}",
+        "{right} of {n} right ({parts} parts imported, {} refusals with the fix; {} files, {} projects); refused instead: {}",
+        n - parts,
         files.len(),
         projects.len(),
         refused_instead.len()

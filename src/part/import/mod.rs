@@ -351,6 +351,13 @@ pub fn import(bytes: &[u8], format: Format, o: &ImportOptions) -> Result<Importe
         .iter()
         .map(|h| h.pts.iter().map(|p| round6(*p)).collect())
         .collect();
+    let vertices = outline.len() + holes.iter().map(Vec::len).sum::<usize>();
+    if vertices > crate::limits::MAX_VERTICES {
+        return Err(format!(
+            "the part would have {vertices} vertices (outline and holes), over the limit of {}; a larger --tolerance flattens its curves into fewer",
+            crate::limits::MAX_VERTICES
+        ));
+    }
     let what = |r: &Ring| s.drawing.sources[r.srcs[0]].what.clone();
     let source = what(&c.outline);
     // The part must be valid: say which element of the drawing is not.
