@@ -47,6 +47,20 @@ pub struct Drawing {
     pub curve_points: HashSet<(u64, u64)>,
     /// The page (SVG viewBox) in mm, `[x0, y0, x1, y1]`.
     pub page: Option<[f64; 4]>,
+    /// Points read so far; past [`MAX_DRAWING_POINTS`] the reader stops.
+    pub points: usize,
+}
+
+/// Most points a drawing may flatten to (about 80 MB): a hostile or
+/// mistaken drawing (a curve a kilometre long at a micrometre's tolerance)
+/// is refused instead of exhausting memory.
+pub const MAX_DRAWING_POINTS: usize = 5_000_000;
+
+/// The error when a drawing is over [`MAX_DRAWING_POINTS`].
+pub fn too_many_points(tol: f64) -> String {
+    format!(
+        "the drawing's lines and curves come to more than {MAX_DRAWING_POINTS} points at a tolerance of {tol} mm: a larger --tolerance flattens curves into fewer, and --layer or --id reads part of the drawing"
+    )
 }
 
 pub(crate) fn key(p: P) -> (u64, u64) {
@@ -66,8 +80,14 @@ impl Drawing {
     /// Add a piece; the points strictly between `from` and `to` (indices
     /// into `pts`) are marked as interior points of curves by the caller
     /// through `curve`.
+    /// Whether `more` points still fit in the budget.
+    pub fn room(&self, more: usize) -> bool {
+        self.points.saturating_add(more) <= MAX_DRAWING_POINTS
+    }
+
     pub fn add(&mut self, pts: Vec<P>, closed: bool, src: usize) {
         if pts.len() >= 2 && pts.iter().all(|p| p[0].is_finite() && p[1].is_finite()) {
+            self.points += pts.len();
             self.pieces.push(Piece { pts, closed, src });
         } else {
             self.skip("degenerate or non-finite geometry");

@@ -214,6 +214,9 @@ fn entity(
         d.skip("entities beyond the expansion limit of 2,000,000");
         return;
     }
+    if !d.room(0) {
+        return;
+    }
     *budget -= 1;
     let kind = name(&e.specific);
     let handle = format!("{:X}", e.common.handle.0);
@@ -464,6 +467,9 @@ fn poly(v: &[(P, f64)], closed: bool, tol: f64, m: &Affine, emit: &Emit, d: &mut
     let n = v.len();
     let segs = if closed { n } else { n - 1 };
     for i in 0..segs {
+        if !d.room(out.len()) {
+            return;
+        }
         let (p, b) = v[i];
         let q = v[(i + 1) % n].0;
         let before = out.len();

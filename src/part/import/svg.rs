@@ -11,7 +11,7 @@ use usvg::roxmltree;
 use usvg::tiny_skia_path::PathSegment;
 
 use super::ImportOptions;
-use super::assemble::{Drawing, Source};
+use super::assemble::{self, Drawing, Source};
 use super::flatten::{self, P};
 
 const SHAPES: [&str; 8] = [
@@ -250,7 +250,7 @@ pub fn read(text: &str, o: &ImportOptions) -> Result<Drawing, String> {
         k,
         o.tolerance,
         &mut d,
-    );
+    )?;
     Ok(d)
 }
 
@@ -294,7 +294,7 @@ fn walk(
     k: f64,
     tol: f64,
     d: &mut Drawing,
-) {
+) -> Result<(), String> {
     for node in g.children() {
         match node {
             usvg::Node::Group(child) => {
@@ -315,16 +315,17 @@ fn walk(
                     k,
                     tol,
                     d,
-                );
+                )?;
                 if pushed {
                     groups.pop();
                 }
             }
-            usvg::Node::Path(p) => path(p, t, groups, used, elements, k, tol, d),
+            usvg::Node::Path(p) => path(p, t, groups, used, elements, k, tol, d)?,
             usvg::Node::Image(_) => {}
             usvg::Node::Text(_) => {}
         }
     }
+    Ok(())
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -337,17 +338,17 @@ fn path(
     k: f64,
     tol: f64,
     d: &mut Drawing,
-) {
+) -> Result<(), String> {
     let e = elements
         .get(p.id())
         .or_else(|| used.and_then(|u| elements.get(u)));
     let Some(e) = e else {
         d.skip("marker shapes (arrowheads, dots)");
-        return;
+        return Ok(());
     };
     if !p.is_visible() {
         d.skip("invisible shapes (no fill and no stroke, or hidden)");
-        return;
+        return Ok(());
     }
     let what = match &e.id {
         Some(id) => format!("<{} id=\"{id}\"> at line {}", e.tag, e.line),
@@ -378,6 +379,9 @@ fn path(
         cur.clear();
     };
     for seg in p.data().segments() {
+        if !d.room(cur.len() + curves.len()) {
+            return Err(assemble::too_many_points(tol));
+        }
         let last = cur.last().copied();
         match seg {
             PathSegment::MoveTo(a) => {
@@ -415,4 +419,5 @@ fn path(
     }
     flush(&mut cur, false, d);
     d.curve(&curves);
+    Ok(())
 }
