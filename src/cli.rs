@@ -79,6 +79,36 @@ pub enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// Plan many parts with the same options, in parallel: one row a part
+    /// (stages, narrowest range, tolerances, top belt speed, cycle time, or
+    /// why not), and a summary of the library.
+    ///
+    /// A part that fails to load is a row with its error; the run goes on.
+    /// Exit status 0 when every part loaded and planned (orientable or
+    /// not), 1 when some failed.
+    Batch {
+        /// Part files (TOML).
+        #[arg(required = true)]
+        parts: Vec<PathBuf>,
+        #[command(flatten)]
+        opts: PlanArgs,
+        /// Parts planned at once (default: the machine's cores).
+        #[arg(long, value_name = "N")]
+        jobs: Option<usize>,
+        /// Whether the stable-push report runs for each plan.
+        #[arg(long, value_enum, default_value_t = AnalysisArg::Full)]
+        analysis: AnalysisArg,
+        /// Write the rows as CSV to this file (the summary still goes to
+        /// the terminal).
+        #[arg(long, value_name = "FILE", conflicts_with = "json")]
+        csv: Option<PathBuf>,
+        /// Print one JSON object: the rows and the summary.
+        #[arg(long)]
+        json: bool,
+        /// Replace the CSV file if it exists.
+        #[arg(long)]
+        force: bool,
+    },
     /// Run a plan many times from random starts: in the planner's own
     /// (kinematic) model, or with rigid-body physics (--model physics).
     Simulate {
@@ -263,6 +293,15 @@ pub enum Command {
     },
 }
 
+/// How much of the analysis `batch` runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum AnalysisArg {
+    /// The plan and its figures.
+    Plan,
+    /// The plan and the stable-push report (top belt speed).
+    Full,
+}
+
 /// Which planner to run.
 /// The simulator's model.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -331,6 +370,18 @@ pub enum PlannerArg {
     Bfs,
     /// Goldberg's backchaining (minimum range 0 only).
     Backchain,
+}
+
+impl From<PlannerArg> for onejoc::plan::run::Which {
+    fn from(p: PlannerArg) -> Self {
+        use onejoc::plan::run::Which;
+        match p {
+            PlannerArg::Auto => Which::Auto,
+            PlannerArg::Robust => Which::Robust,
+            PlannerArg::Bfs => Which::Bfs,
+            PlannerArg::Backchain => Which::Backchain,
+        }
+    }
 }
 
 /// Planner options on the command line.

@@ -17,8 +17,7 @@ use onejoc::plan::check::{CheckStatus, check_plan};
 use onejoc::plan::file::{PlanFile, load_plan, relative_path, sha256_hex};
 use onejoc::plan::program::FenceProgram;
 use onejoc::plan::replay::{Trace, replay_file};
-use onejoc::plan::report::PlanFigures;
-use onejoc::plan::{Plan, PlanOptions, PlanOutcome, backchain};
+use onejoc::plan::{Plan, PlanOptions, PlanOutcome};
 use onejoc::sim::Program;
 use onejoc::stability::PushStage;
 use onejoc::tui::app::{App, Init, Msg};
@@ -26,7 +25,7 @@ use onejoc::tui::theme::Palette;
 
 mod cli;
 
-use cli::{Cli, Command, PlanArgs, PlannerArg};
+use cli::{AnalysisArg, Cli, Command, PlanArgs, PlannerArg};
 
 /// Write to stderr; a closed stderr is not worth a panic.
 fn err_out(s: &str) {
@@ -101,39 +100,7 @@ fn run_planner(
     opts: &PlanOptions,
     which: PlannerArg,
 ) -> Result<PlanOutcome, Failure> {
-    opts.validate().map_err(|e| msg(e.to_string()))?;
-    onejoc::limits::fence_fits(&opts.machine, onejoc::plan::reach::max_radius(pf)).map_err(msg)?;
-    let backchain = || match backchain::plan_backchain(pf, opts) {
-        Ok(p) if !opts.fence_reach || onejoc::plan::reach::plan_ok(pf, &p, opts) => {
-            PlanOutcome::Plan(p)
-        }
-        Ok(p) => PlanOutcome::NotOrientable {
-            reason: format!(
-                "backchaining plans on orientations alone, and this machine cannot execute its {} ({}); plan with --planner auto or bfs (they respect the fence's reach), or --ignore-reach",
-                onejoc::plan::stages_word(p.stages.len()),
-                onejoc::plan::replay::replay_plan(pf, &p)
-                    .verdict
-                    .broken()
-                    .map_or_else(String::new, ToString::to_string)
-            ),
-        },
-        Err(_) => PlanOutcome::NotOrientable {
-            reason: onejoc::plan::explain_failure(pf, opts),
-        },
-    };
-    Ok(match which {
-        PlannerArg::Backchain => {
-            if opts.min_range_deg != 0.0 {
-                return Err(msg(
-                    "backchaining plans with minimum range 0: add --min-range 0",
-                ));
-            }
-            backchain()
-        }
-        PlannerArg::Bfs => onejoc::plan::plan(pf, opts),
-        PlannerArg::Auto => onejoc::plan::plan_auto(pf, opts),
-        PlannerArg::Robust => onejoc::plan::plan_most_robust(pf, opts),
-    })
+    onejoc::plan::run::run(pf, opts, which.into()).map_err(msg)
 }
 
 /// The saved plan (if `--plan`), and the part it or `PART` names, analysed,
@@ -324,6 +291,113 @@ fn experiment_cmd(
     })
 }
 
+/// One part of a batch: its row, whatever happens.
+fn batch_row(path: &Path, args: &PlanArgs, analysis: out::plan::Analysis) -> out::batch::Row {
+    use out::batch::Row;
+    let t = std::time::Instant::now();
+    let file = path.display().to_string();
+    let ms = |t: std::time::Instant| t.elapsed().as_secs_f64() * 1e3;
+    let part = match load_part(path) {
+        Ok(p) => p,
+        Err(e) => return Row::failed(&file, &e.to_string(), ms(t)),
+    };
+    let pf = match PushFunction::from_part(&part) {
+        Ok(pf) => pf,
+        Err(e) => return Row::failed(&file, &e.to_string(), ms(t)),
+    };
+    let opts = args.options_for(&part);
+    let outcome = match onejoc::plan::run::run(&pf, &opts, args.planner.into()) {
+        Ok(o) => o,
+        Err(e) => return Row::failed(&file, &e, ms(t)),
+    };
+    let (rep, _) = out::plan::planned(&part, &pf, &opts, &outcome, analysis);
+    let vertices = part.outline.len() + part.holes.iter().map(Vec::len).sum::<usize>();
+    Row::of(&file, vertices, &rep, ms(t))
+}
+
+fn batch_cmd(
+    parts: &[PathBuf],
+    args: &PlanArgs,
+    jobs: Option<usize>,
+    analysis: AnalysisArg,
+    csv: Option<&Path>,
+    json: bool,
+    force: bool,
+) -> Result<ExitCode, Failure> {
+    use std::sync::Mutex;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let jobs = match jobs {
+        Some(0) => return Err(msg("--jobs 0: give at least one job")),
+        Some(n) => n.min(parts.len().max(1)),
+        None => std::thread::available_parallelism()
+            .map_or(1, |n| n.get())
+            .min(parts.len().max(1)),
+    };
+    let analysis = match analysis {
+        AnalysisArg::Plan => out::plan::Analysis::Plan,
+        AnalysisArg::Full => out::plan::Analysis::Full,
+    };
+    let t = std::time::Instant::now();
+    let pb = progress_bar(parts.len(), parts.len() > 1).inspect(|p| {
+        if let Ok(style) = indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} parts  {per_sec}  eta {eta}",
+        ) {
+            p.set_style(style);
+        }
+    });
+    let next = AtomicUsize::new(0);
+    let rows: Mutex<Vec<Option<out::batch::Row>>> = Mutex::new(vec![None; parts.len()]);
+    std::thread::scope(|s| {
+        for _ in 0..jobs {
+            s.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(path) = parts.get(i) else { break };
+                    let row = batch_row(path, args, analysis);
+                    if let Ok(mut r) = rows.lock() {
+                        r[i] = Some(row);
+                    }
+                    if let Some(p) = &pb {
+                        p.inc(1);
+                    }
+                }
+            });
+        }
+    });
+    if let Some(p) = &pb {
+        p.finish_and_clear();
+    }
+    let rows: Vec<out::batch::Row> = rows
+        .into_inner()
+        .map_err(|_| msg("a batch worker failed"))?
+        .into_iter()
+        .enumerate()
+        .map(|(i, r)| {
+            r.unwrap_or_else(|| {
+                out::batch::Row::failed(&parts[i].display().to_string(), "not planned", 0.0)
+            })
+        })
+        .collect();
+    let sum = out::batch::Summary::of(&rows, t.elapsed().as_secs_f64(), jobs);
+    if let Some(dest) = csv {
+        write_file(dest, out::batch::csv(&rows), force)?;
+        err_out(&format!("wrote {} rows to {}\n", rows.len(), dest.display()));
+        out(&out::batch::summary_text(&sum))?;
+    } else if json {
+        out(&out::json(&out::batch::BatchOut {
+            rows: &rows,
+            summary: &sum,
+        }))?;
+    } else {
+        out(&out::batch::text(&rows, &sum))?;
+    }
+    Ok(if sum.failed > 0 {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
 fn import_cmd(
     file: &Path,
     o: &onejoc::part::import::ImportOptions,
@@ -485,28 +559,8 @@ fn plan_cmd(
     let opts = args.options_for(&part);
     let outcome = run_planner(&pf, &opts, args.planner)?;
     let m = &opts.machine;
-    let (figures, stability, trace) = match &outcome {
-        PlanOutcome::Plan(p) => {
-            let trace = trace_of(&pf, p);
-            let program = FenceProgram::new(&trace, &part, &pf, m);
-            let st = (!p.stages.is_empty()).then(|| {
-                onejoc::stability::analyze(&part, &pf, &PushStage::of_trace(&pf, &trace), m)
-            });
-            (Some(PlanFigures::of(&pf, p, &program, m)), st, Some(trace))
-        }
-        _ => (None, None, None),
-    };
-    let mut rep = out::plan::plan_report(
-        &part,
-        &pf,
-        &opts,
-        &outcome,
-        figures.as_ref(),
-        stability.as_ref(),
-    );
-    rep.reach = trace
-        .as_ref()
-        .and_then(|t| onejoc::plan::reach::ReachOut::of(t, &pf));
+    let (mut rep, trace) =
+        out::plan::planned(&part, &pf, &opts, &outcome, out::plan::Analysis::Full);
     if let Some(k) = extra {
         rep.tradeoff = onejoc::plan::robust::tradeoff(&pf, &opts, k).map(|rows| {
             rows.into_iter()
@@ -778,6 +832,15 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
         }) => experiment_cmd(trials, seed, &fence_friction, belt_friction, pressure, json)
             .map(|_| ExitCode::SUCCESS),
         Some(Command::Check { plan, part, json }) => check_cmd(&plan, part.as_deref(), json),
+        Some(Command::Batch {
+            parts,
+            opts,
+            jobs,
+            analysis,
+            csv,
+            json,
+            force,
+        }) => batch_cmd(&parts, &opts, jobs, analysis, csv.as_deref(), json, force),
         Some(Command::Import {
             file,
             list,

@@ -3,6 +3,7 @@
 //! they never compute them.
 
 pub mod analyze;
+pub mod batch;
 pub mod check;
 pub mod export;
 pub mod import;

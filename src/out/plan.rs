@@ -134,6 +134,46 @@ pub struct TradeoffRow {
 
 /// The plan report: the outcome, and for a plan its figures and its
 /// stable-push analysis (both computed by the core), rounded for output.
+/// Whether the stable-push report runs (`--analysis full`, the default for
+/// `plan`) or only the plan and its figures (`plan`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Analysis {
+    Plan,
+    Full,
+}
+
+/// The report of a planner's outcome: the replay of its plan, the cycle's
+/// figures, the stable-push report (with `Analysis::Full`) and the fence's
+/// reach. `plan` and `batch` both render this value.
+pub fn planned(
+    part: &Part,
+    pf: &PushFunction,
+    opts: &crate::plan::PlanOptions,
+    outcome: &crate::plan::PlanOutcome,
+    analysis: Analysis,
+) -> (PlanOut, Option<crate::plan::replay::Trace>) {
+    use crate::plan::PlanOutcome;
+    use crate::plan::program::FenceProgram;
+    use crate::stability::PushStage;
+    let m = &opts.machine;
+    let (figures, stability, trace) = match outcome {
+        PlanOutcome::Plan(p) => {
+            let trace = crate::plan::replay::replay_plan(pf, p);
+            let program = FenceProgram::new(&trace, part, pf, m);
+            let st = (analysis == Analysis::Full && !p.stages.is_empty()).then(|| {
+                crate::stability::analyze(part, pf, &PushStage::of_trace(pf, &trace), m)
+            });
+            (Some(PlanFigures::of(pf, p, &program, m)), st, Some(trace))
+        }
+        _ => (None, None, None),
+    };
+    let mut rep = plan_report(part, pf, opts, outcome, figures.as_ref(), stability.as_ref());
+    rep.reach = trace
+        .as_ref()
+        .and_then(|t| crate::plan::reach::ReachOut::of(t, pf));
+    (rep, trace)
+}
+
 pub fn plan_report(
     part: &Part,
     pf: &PushFunction,

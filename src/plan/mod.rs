@@ -16,6 +16,7 @@ pub mod reach;
 pub mod replay;
 pub mod report;
 pub mod robust;
+pub mod run;
 mod rule;
 mod search;
 pub mod set;
