@@ -12,7 +12,9 @@ use std::time::Instant;
 fn library(dir: &Path, n: usize) -> Vec<String> {
     let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
     let mut next = || {
-        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         (state >> 11) as f64 / (1u64 << 53) as f64
     };
     (0..n)
@@ -65,7 +67,9 @@ fn main() {
         times.sort_by(f64::total_cmp);
         let summary: Vec<&str> = last
             .lines()
-            .filter(|l| l.starts_with("orientable") || l.starts_with("stages") || l.contains(" s on "))
+            .filter(|l| {
+                l.starts_with("orientable") || l.starts_with("stages") || l.contains(" s on ")
+            })
             .collect();
         println!(
             "batch {n} random parts --analysis {analysis}: median {:.2} s (runs {:?})\n  {}",

@@ -381,7 +381,11 @@ fn batch_cmd(
     let sum = out::batch::Summary::of(&rows, t.elapsed().as_secs_f64(), jobs);
     if let Some(dest) = csv {
         write_file(dest, out::batch::csv(&rows), force)?;
-        err_out(&format!("wrote {} rows to {}\n", rows.len(), dest.display()));
+        err_out(&format!(
+            "wrote {} rows to {}\n",
+            rows.len(),
+            dest.display()
+        ));
         out(&out::batch::summary_text(&sum))?;
     } else if json {
         out(&out::json(&out::batch::BatchOut {

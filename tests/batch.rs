@@ -22,7 +22,11 @@ fn each_row_is_what_plan_says_of_the_part() {
         .args(["--json", "--jobs", "2"])
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let rows = v["rows"].as_array().unwrap();
     assert_eq!(rows.len(), PARTS.len());
@@ -36,7 +40,10 @@ fn each_row_is_what_plan_says_of_the_part() {
             p["stages"].as_array().unwrap().len(),
             "{part}"
         );
-        assert_eq!(row["top_belt_speed"], p["stable_push"]["top_belt_speed"], "{part}");
+        assert_eq!(
+            row["top_belt_speed"], p["stable_push"]["top_belt_speed"],
+            "{part}"
+        );
         assert_eq!(row["cycle_s"], p["cycle"]["total_s"], "{part}");
         assert_eq!(row["push_tolerance_deg"], p["push_tolerance_deg"], "{part}");
         let narrowest = p["stages"]
@@ -45,7 +52,11 @@ fn each_row_is_what_plan_says_of_the_part() {
             .iter()
             .map(|s| s["range_width_deg"].as_f64().unwrap())
             .fold(f64::INFINITY, f64::min);
-        assert_eq!(row["narrowest_range_deg"].as_f64().unwrap(), narrowest, "{part}");
+        assert_eq!(
+            row["narrowest_range_deg"].as_f64().unwrap(),
+            narrowest,
+            "{part}"
+        );
     }
     let s = &v["summary"];
     assert_eq!(s["parts"], 4);
@@ -66,7 +77,11 @@ fn a_part_that_does_not_load_is_a_row_and_the_run_goes_on() {
         .arg(&csv)
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(1), "a failed part makes the run's status 1");
+    assert_eq!(
+        out.status.code(),
+        Some(1),
+        "a failed part makes the run's status 1"
+    );
     let summary = String::from_utf8_lossy(&out.stdout);
     assert!(
         summary.contains("orientable: 2 of 3 parts (0 not orientable, 1 failed to load or plan)"),
@@ -79,7 +94,10 @@ fn a_part_that_does_not_load_is_a_row_and_the_run_goes_on() {
     assert!(lines[2].starts_with("half_written,"), "{}", lines[2]);
     assert!(lines[2].contains("half_written.toml"), "{}", lines[2]);
     // Without the stable-push report, no belt speed is claimed.
-    let belt_col = lines[0].split(',').position(|c| c == "top_belt_speed").unwrap();
+    let belt_col = lines[0]
+        .split(',')
+        .position(|c| c == "top_belt_speed")
+        .unwrap();
     assert_eq!(lines[1].split(',').nth(belt_col), Some(""), "{}", lines[1]);
     // The CSV is not replaced without --force.
     let again = onejoc()
@@ -99,9 +117,15 @@ fn the_table_has_a_row_a_part_and_a_summary() {
         .unwrap();
     assert!(out.status.success());
     let t = String::from_utf8_lossy(&out.stdout);
-    assert!(t.lines().nth(1).unwrap().starts_with("right triangle"), "{t}");
+    assert!(
+        t.lines().nth(1).unwrap().starts_with("right triangle"),
+        "{t}"
+    );
     assert!(t.lines().nth(2).unwrap().starts_with("rectangle"), "{t}");
     assert!(t.contains("stages: 1 stage: 1, 2 stages: 1"), "{t}");
-    let out = onejoc().args(["batch", PARTS[0], "--jobs", "0"]).output().unwrap();
+    let out = onejoc()
+        .args(["batch", PARTS[0], "--jobs", "0"])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(1));
 }

@@ -89,7 +89,11 @@ fn real_drawings_import_right_or_are_refused_with_the_fix() {
         for f in std::fs::read_dir(d.path()).into_iter().flatten().flatten() {
             let p = f.path();
             if Format::of(&p).is_some() {
-                let rel = p.strip_prefix(&dir).unwrap().to_string_lossy().replace('\\', "/");
+                let rel = p
+                    .strip_prefix(&dir)
+                    .unwrap()
+                    .to_string_lossy()
+                    .replace('\\', "/");
                 assert!(files.contains(&rel), "{rel} is not in corpus.toml");
             }
         }

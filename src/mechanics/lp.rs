@@ -33,10 +33,40 @@ const MAX_ITER: usize = 20_000;
 /// center. `None` when no distribution has that mean (the center is outside
 /// the points' hull) or the solver did not converge.
 pub fn max_centered_mean(f: &[f64], d: &[[f64; 2]]) -> Option<CenteredMax> {
+    max_centered_mean_warm(f, d, &mut None)
+}
+
+/// [`max_centered_mean`] starting from `warm`, a basis of three points
+/// from an earlier solve over the same points (the constraints do not
+/// depend on `f`, so any basis that was feasible is feasible again, and
+/// nearby values need few pivots: the stable-push searches solve one
+/// program after another for centers a hair apart). A `warm` that is not a
+/// feasible basis of these points is ignored. On return it holds the
+/// optimal basis, or `None`.
+pub fn max_centered_mean_warm(
+    f: &[f64],
+    d: &[[f64; 2]],
+    warm: &mut Option<[usize; 3]>,
+) -> Option<CenteredMax> {
     let n = f.len();
     assert_eq!(n, d.len(), "one value per point");
     if n == 0 {
         return None;
+    }
+    let start = warm.take().and_then(|b| {
+        let distinct = b[0] != b[1] && b[1] != b[2] && b[0] != b[2];
+        if !(distinct && b.iter().all(|&i| i < n)) {
+            return None;
+        }
+        let binv = inverse3(b.map(|j| [1.0, d[j][0], d[j][1]]))?;
+        let xb = [binv[0][0], binv[1][0], binv[2][0]];
+        xb.iter()
+            .all(|&x| x >= -1e-12)
+            .then_some((b, binv, xb.map(|x| x.max(0.0))))
+    });
+    if let Some((basis, binv, xb)) = start {
+        let big = 1.0 + f.iter().fold(0.0f64, |a, &v| a.max(v.abs())) * 2.0;
+        return simplex(f, d, big, basis, binv, xb, warm);
     }
     // The two starting points: the farthest from the center, then the one
     // most off the line through it (a well-conditioned basis).
@@ -67,11 +97,33 @@ pub fn max_centered_mean(f: &[f64], d: &[[f64; 2]]) -> Option<CenteredMax> {
             [1.0, d[j][0], d[j][1]]
         }
     };
-    let cost = |j: usize| if j == n { -big } else { f[j] };
-    let mut basis = [n, i0, i1];
-    let mut binv = inverse3([col(basis[0]), col(basis[1]), col(basis[2])])?;
+    let basis = [n, i0, i1];
+    let binv = inverse3([col(basis[0]), col(basis[1]), col(basis[2])])?;
     // x_B = B^-1 (1, 0, 0): the first column of B^-1.
-    let mut xb = [binv[0][0], binv[1][0], binv[2][0]];
+    let xb = [binv[0][0], binv[1][0], binv[2][0]];
+    simplex(f, d, big, basis, binv, xb, warm)
+}
+
+/// The revised simplex from a feasible basis (index `f.len()` is the
+/// artificial point at the center, priced `-big`).
+fn simplex(
+    f: &[f64],
+    d: &[[f64; 2]],
+    big: f64,
+    mut basis: [usize; 3],
+    mut binv: [[f64; 3]; 3],
+    mut xb: [f64; 3],
+    warm: &mut Option<[usize; 3]>,
+) -> Option<CenteredMax> {
+    let n = f.len();
+    let col = |j: usize| -> [f64; 3] {
+        if j == n {
+            [1.0, 0.0, 0.0]
+        } else {
+            [1.0, d[j][0], d[j][1]]
+        }
+    };
+    let cost = |j: usize| if j == n { -big } else { f[j] };
     let mut degenerate_run = 0;
     for _ in 0..MAX_ITER {
         // Prices: pi = c_B^T B^-1.
@@ -107,6 +159,9 @@ pub fn max_centered_mean(f: &[f64], d: &[[f64; 2]]) -> Option<CenteredMax> {
                     support.push((basis[r], xb[r]));
                     value += f[basis[r]] * xb[r];
                 }
+            }
+            if !basis.contains(&n) {
+                *warm = Some(basis);
             }
             return Some(CenteredMax { value, support });
         };
@@ -292,6 +347,55 @@ mod tests {
                     (Some(a), Some(b)) => assert!((a - b).abs() < 1e-9, "n {n}: {a} vs {b}"),
                     (None, None) => {}
                     other => panic!("n {n}: feasibility differs: {other:?}"),
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_warm_start_from_any_basis_gives_the_cold_answer() {
+        // Warm from the last solve (nearby values), from a basis of other
+        // points (stale), and from nonsense: the value is the cold one, the
+        // enumeration's.
+        let mut g = Lcg::new(23);
+        for n in [4, 9, 30, 120] {
+            let (f0, d) = random_case(&mut g, n);
+            let mut warm = None;
+            let _ = max_centered_mean_warm(&f0, &d, &mut warm);
+            for step in 0..40 {
+                // The next values a hair (or, every 10th, a lot) away.
+                let f: Vec<f64> = f0
+                    .iter()
+                    .map(|v| {
+                        v + if step % 10 == 9 {
+                            g.next_f64() - 0.5
+                        } else {
+                            1e-3 * (g.next_f64() - 0.5)
+                        }
+                    })
+                    .collect();
+                if step % 7 == 3 {
+                    warm = Some([n + 5, 0, 1]);
+                }
+                if step % 11 == 5 {
+                    warm = Some([0, 0, 1]);
+                }
+                let hot = max_centered_mean_warm(&f, &d, &mut warm).map(|m| m.value);
+                let cold = max_centered_mean(&f, &d).map(|m| m.value);
+                let slow = if n <= 30 {
+                    max_centered_mean_brute(&f, &d)
+                } else {
+                    cold
+                };
+                match (hot, cold, slow) {
+                    (Some(a), Some(b), Some(c)) => {
+                        assert!(
+                            (a - b).abs() < 1e-9 && (a - c).abs() < 1e-9,
+                            "n {n}: {a} {b} {c}"
+                        )
+                    }
+                    (None, None, None) => {}
+                    other => panic!("n {n}: {other:?}"),
                 }
             }
         }

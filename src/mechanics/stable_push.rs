@@ -50,7 +50,7 @@
 use nalgebra::{Point2, Vector2};
 
 use super::PushFunction;
-use super::lp::{CenteredMax, max_centered_mean};
+use super::lp::{CenteredMax, max_centered_mean, max_centered_mean_warm};
 use super::tilt::{Stop, fence_map};
 use crate::part::Part;
 
@@ -258,32 +258,46 @@ impl PushConfig {
     pub fn exact(&self, q: Point2<f64>, sigma: f64) -> bool {
         thread_local! {
             // The wrenches and one facet's values, reused: the test runs
-            // thousands of times per analysis.
+            // thousands of times per analysis. And each facet's last optimal
+            // basis, for the configuration last tested on this thread: the
+            // searches test one center after another a hair apart, and a
+            // warm start needs few pivots (a stale basis is checked and
+            // dropped by the solver).
             static SCRATCH: std::cell::RefCell<(Vec<[f64; 3]>, Vec<f64>)> =
                 const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
+            static WARM: std::cell::RefCell<(usize, Vec<Option<[usize; 3]>>)> =
+                const { std::cell::RefCell::new((0, Vec::new())) };
         }
+        let me = self as *const PushConfig as usize;
         SCRATCH.with_borrow_mut(|(ws, f)| {
-            ws.clear();
-            ws.extend(self.support.iter().map(|&x| self.unit_wrench(x, q, sigma)));
-            f.clear();
-            f.resize(ws.len(), 0.0);
-            for a in &self.rows {
-                // A facet whose every support value is <= 0 needs no
-                // program.
-                let mut top = f64::NEG_INFINITY;
-                for (fi, w) in f.iter_mut().zip(ws.iter()) {
-                    *fi = dot3(a, w);
-                    top = top.max(*fi);
+            WARM.with_borrow_mut(|(owner, warm)| {
+                if *owner != me || warm.len() != self.rows.len() {
+                    *owner = me;
+                    warm.clear();
+                    warm.resize(self.rows.len(), None);
                 }
-                if top <= STABLE_TOL {
-                    continue;
+                ws.clear();
+                ws.extend(self.support.iter().map(|&x| self.unit_wrench(x, q, sigma)));
+                f.clear();
+                f.resize(ws.len(), 0.0);
+                for (a, start) in self.rows.iter().zip(warm.iter_mut()) {
+                    // A facet whose every support value is <= 0 needs no
+                    // program.
+                    let mut top = f64::NEG_INFINITY;
+                    for (fi, w) in f.iter_mut().zip(ws.iter()) {
+                        *fi = dot3(a, w);
+                        top = top.max(*fi);
+                    }
+                    if top <= STABLE_TOL {
+                        continue;
+                    }
+                    match max_centered_mean_warm(f, &self.offsets, start) {
+                        Some(m) if m.value <= STABLE_TOL => {}
+                        _ => return false,
+                    }
                 }
-                match max_centered_mean(f, &self.offsets) {
-                    Some(m) if m.value <= STABLE_TOL => {}
-                    _ => return false,
-                }
-            }
-            true
+                true
+            })
         })
     }
 

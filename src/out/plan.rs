@@ -160,14 +160,20 @@ pub fn planned(
         PlanOutcome::Plan(p) => {
             let trace = crate::plan::replay::replay_plan(pf, p);
             let program = FenceProgram::new(&trace, part, pf, m);
-            let st = (analysis == Analysis::Full && !p.stages.is_empty()).then(|| {
-                crate::stability::analyze(part, pf, &PushStage::of_trace(pf, &trace), m)
-            });
+            let st = (analysis == Analysis::Full && !p.stages.is_empty())
+                .then(|| crate::stability::analyze(part, pf, &PushStage::of_trace(pf, &trace), m));
             (Some(PlanFigures::of(pf, p, &program, m)), st, Some(trace))
         }
         _ => (None, None, None),
     };
-    let mut rep = plan_report(part, pf, opts, outcome, figures.as_ref(), stability.as_ref());
+    let mut rep = plan_report(
+        part,
+        pf,
+        opts,
+        outcome,
+        figures.as_ref(),
+        stability.as_ref(),
+    );
     rep.reach = trace
         .as_ref()
         .and_then(|t| crate::plan::reach::ReachOut::of(t, pf));

@@ -25,9 +25,7 @@ pub fn run(pf: &PushFunction, opts: &PlanOptions, which: Which) -> Result<PlanOu
     opts.validate().map_err(|e| e.to_string())?;
     crate::limits::fence_fits(&opts.machine, super::reach::max_radius(pf))?;
     let backchain = || match backchain::plan_backchain(pf, opts) {
-        Ok(p) if !opts.fence_reach || super::reach::plan_ok(pf, &p, opts) => {
-            PlanOutcome::Plan(p)
-        }
+        Ok(p) if !opts.fence_reach || super::reach::plan_ok(pf, &p, opts) => PlanOutcome::Plan(p),
         Ok(p) => PlanOutcome::NotOrientable {
             reason: format!(
                 "backchaining plans on orientations alone, and this machine cannot execute its {} ({}); plan with --planner auto or bfs (they respect the fence's reach), or --ignore-reach",
