@@ -51,10 +51,10 @@ pub struct Drawing {
     pub points: usize,
 }
 
-/// Most points a drawing may flatten to (about 80 MB): a hostile or
+/// Most points a drawing may flatten to (about 32 MB): a hostile or
 /// mistaken drawing (a curve a kilometre long at a micrometre's tolerance)
 /// is refused instead of exhausting memory.
-pub const MAX_DRAWING_POINTS: usize = 5_000_000;
+pub const MAX_DRAWING_POINTS: usize = 2_000_000;
 
 /// The error when a drawing is over [`MAX_DRAWING_POINTS`].
 pub fn too_many_points(tol: f64) -> String {

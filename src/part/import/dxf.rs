@@ -17,7 +17,7 @@ use super::flatten::{self, P};
 const MAX_NESTING: usize = 16;
 
 /// Most entities one drawing may expand to through arrays and nesting.
-const MAX_EXPANDED: usize = 2_000_000;
+const MAX_EXPANDED: usize = 250_000;
 
 /// An affine map of the plane: `[a, b, c, d, e, f]`, `x' = a x + c y + e`,
 /// `y' = b x + d y + f`.
@@ -211,7 +211,7 @@ fn entity(
     d: &mut Drawing,
 ) {
     if *budget == 0 {
-        d.skip("entities beyond the expansion limit of 2,000,000");
+        d.skip("entities beyond the expansion limit of 250,000");
         return;
     }
     if !d.room(0) {
