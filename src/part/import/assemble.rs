@@ -223,23 +223,27 @@ fn centroid(r: &[P], area: f64) -> Option<P> {
     Some([cx / (6.0 * area), cy / (6.0 * area)])
 }
 
+/// The empty box, for folding.
+const EMPTY_BOX: [f64; 4] = [
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+    f64::NEG_INFINITY,
+];
+
+/// The smallest box holding both.
+fn union(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+    [
+        a[0].min(b[0]),
+        a[1].min(b[1]),
+        a[2].max(b[2]),
+        a[3].max(b[3]),
+    ]
+}
+
 fn bbox(r: &[P]) -> [f64; 4] {
-    r.iter().fold(
-        [
-            f64::INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::NEG_INFINITY,
-        ],
-        |b, p| {
-            [
-                b[0].min(p[0]),
-                b[1].min(p[1]),
-                b[2].max(p[0]),
-                b[3].max(p[1]),
-            ]
-        },
-    )
+    r.iter()
+        .fold(EMPTY_BOX, |b, p| union(b, [p[0], p[1], p[0], p[1]]))
 }
 
 pub fn inside(poly: &[P], p: P) -> bool {
@@ -329,22 +333,7 @@ struct BoxGrid {
 
 impl BoxGrid {
     fn new(boxes: &[[f64; 4]]) -> BoxGrid {
-        let all = boxes.iter().fold(
-            [
-                f64::INFINITY,
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-                f64::NEG_INFINITY,
-            ],
-            |b, r| {
-                [
-                    b[0].min(r[0]),
-                    b[1].min(r[1]),
-                    b[2].max(r[2]),
-                    b[3].max(r[3]),
-                ]
-            },
-        );
+        let all = boxes.iter().fold(EMPTY_BOX, |b, r| union(b, *r));
         let size = (all[2] - all[0]).max(all[3] - all[1]);
         let per_side = (boxes.len() as f64).sqrt().ceil().clamp(1.0, 4096.0);
         let mut g = BoxGrid {

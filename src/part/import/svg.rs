@@ -241,16 +241,12 @@ pub fn read(text: &str, o: &ImportOptions) -> Result<Drawing, String> {
     d.page = Some([page[0] * k, -page[3] * k, page[2] * k, -page[1] * k]);
     // The root group carries translate(-x, -y) of the viewBox: undo it.
     let base = usvg::Transform::from_translate(origin[0] as f32, origin[1] as f32);
-    walk(
-        tree.root(),
-        base,
-        &mut Vec::new(),
-        None,
-        &elements,
+    let c = Ctx {
+        elements: &elements,
         k,
-        o.tolerance,
-        &mut d,
-    )?;
+        tol: o.tolerance,
+    };
+    walk(&c, tree.root(), base, &mut Vec::new(), None, &mut d)?;
     Ok(d)
 }
 
@@ -283,18 +279,24 @@ fn parse_view_box(v: &str) -> Option<[f64; 4]> {
     (n.len() == 4 && n[2] > 0.0 && n[3] > 0.0).then(|| [n[0], n[1], n[2], n[3]])
 }
 
+/// What the walk through the tree carries: the first pass's elements,
+/// user units to mm, the flattening tolerance (mm).
+struct Ctx<'a> {
+    elements: &'a HashMap<String, Element>,
+    k: f64,
+    tol: f64,
+}
+
 /// Walk the tree composing each group's transform, as a renderer does.
-#[allow(clippy::too_many_arguments)]
 fn walk(
+    c: &Ctx,
     g: &usvg::Group,
     t: usvg::Transform,
     groups: &mut Vec<String>,
     used: Option<&str>,
-    elements: &HashMap<String, Element>,
-    k: f64,
-    tol: f64,
     d: &mut Drawing,
 ) -> Result<(), String> {
+    let elements = c.elements;
     for node in g.children() {
         match node {
             usvg::Node::Group(child) => {
@@ -306,21 +308,12 @@ fn walk(
                 // the <use> element's.
                 let is_use = elements.get(child.id()).is_some_and(|e| e.tag == "use");
                 let used = if is_use { Some(child.id()) } else { used };
-                walk(
-                    child,
-                    t.pre_concat(child.transform()),
-                    groups,
-                    used,
-                    elements,
-                    k,
-                    tol,
-                    d,
-                )?;
+                walk(c, child, t.pre_concat(child.transform()), groups, used, d)?;
                 if pushed {
                     groups.pop();
                 }
             }
-            usvg::Node::Path(p) => path(p, t, groups, used, elements, k, tol, d)?,
+            usvg::Node::Path(p) => path(c, p, t, groups, used, d)?,
             usvg::Node::Image(_) => {}
             usvg::Node::Text(_) => {}
         }
@@ -328,17 +321,15 @@ fn walk(
     Ok(())
 }
 
-#[allow(clippy::too_many_arguments)]
 fn path(
+    c: &Ctx,
     p: &usvg::Path,
     t: usvg::Transform,
     groups: &[String],
     used: Option<&str>,
-    elements: &HashMap<String, Element>,
-    k: f64,
-    tol: f64,
     d: &mut Drawing,
 ) -> Result<(), String> {
+    let (elements, k, tol) = (c.elements, c.k, c.tol);
     let e = elements
         .get(p.id())
         .or_else(|| used.and_then(|u| elements.get(u)));
