@@ -102,6 +102,12 @@ pub fn watch_file(
     };
     let name = path.file_name().map(|n| n.to_os_string());
     let (tx, rx) = mpsc::channel::<()>();
+    let kick = tx.clone();
+    // The file as it is before the watch starts: a change made while the
+    // watch is being set up is then a difference, not the baseline (the
+    // thread used to read its baseline after the watch started, and a file
+    // created in between was never reported).
+    let first = read(&path);
     let handler = move |res: notify::Result<notify::Event>| {
         if let Ok(ev) = res
             && !matches!(ev.kind, EventKind::Access(_))
@@ -122,10 +128,14 @@ pub fn watch_file(
         Box::new(RecommendedWatcher::new(handler, Config::default())?)
     };
     watcher.watch(&dir, RecursiveMode::NonRecursive)?;
+    // A change before the watch was listening has no event: look once.
+    if read(&path) != first {
+        let _ = kick.send(());
+    }
     std::thread::spawn(move || {
         // What the sink was last told: a burst that leaves the bytes as
         // they were (a touch, a save without changes) is not reported.
-        let mut last: Option<FileEvent> = Some(read(&path));
+        let mut last: Option<FileEvent> = Some(first);
         while rx.recv().is_ok() {
             let start = Instant::now();
             loop {
