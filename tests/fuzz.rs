@@ -196,8 +196,13 @@ fn number_spans(s: &str) -> Vec<(usize, usize)> {
 }
 
 /// The readers, in process: they must return, never panic.
+/// A reader that takes longer than this on one small input is kept too:
+/// every reader must answer in bounded time.
+const SLOW_READ: Duration = Duration::from_secs(5);
+
 fn read_all_ways(name: &str, bytes: &[u8]) {
     let text = String::from_utf8_lossy(bytes).to_string();
+    let start = Instant::now();
     let r = std::panic::catch_unwind(|| {
         let _ = onejoc::part::parse_part(name, &text, "fuzz");
         let _ = onejoc::plan::file::parse_plan(name, &text);
@@ -209,6 +214,14 @@ fn read_all_ways(name: &str, bytes: &[u8]) {
     if r.is_err() {
         keep_failure(name, bytes);
         panic!("a reader panicked on {name} (kept in target/fuzz-failures)");
+    }
+    if start.elapsed() > SLOW_READ {
+        let kept = keep_failure(name, bytes);
+        panic!(
+            "the readers took {:.1} s on a mutated {name} (kept in {})",
+            start.elapsed().as_secs_f64(),
+            kept.display()
+        );
     }
 }
 

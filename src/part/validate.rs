@@ -221,7 +221,12 @@ impl<'a> HoleChecker<'a> {
         let q = |v: f64, o: f64| ((v - o) / self.cell).floor() as i64;
         let (x0, x1) = (q(b[0], self.bounds[0]), q(b[2], self.bounds[0]));
         let (y0, y1) = (q(b[1], self.bounds[1]), q(b[3], self.bounds[1]));
-        if (x1 - x0 + 1).saturating_mul(y1 - y0 + 1) > MAX_CELLS {
+        if x1
+            .saturating_sub(x0)
+            .saturating_add(1)
+            .saturating_mul(y1.saturating_sub(y0).saturating_add(1))
+            > MAX_CELLS
+        {
             return None;
         }
         Some((x0..=x1).flat_map(move |x| (y0..=y1).map(move |y| (x, y))))

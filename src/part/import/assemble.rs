@@ -301,8 +301,11 @@ fn shape_key(pts: &[P], closed: bool, tol: f64) -> Vec<(i64, i64)> {
         // both directions: the smallest sequence is the key.
         let best = |v: &[(i64, i64)]| {
             let m = v.iter().min().copied();
+            // (At most eight starts: a ring whose points all quantize alike
+            // would otherwise cost n rotations of n points.)
             (0..v.len())
                 .filter(|&i| Some(v[i]) == m)
+                .take(8)
                 .map(|s| {
                     let mut r = v[s..].to_vec();
                     r.extend_from_slice(&v[..s]);
@@ -349,7 +352,12 @@ impl BoxGrid {
         for (i, b) in boxes.iter().enumerate() {
             let (x0, y0) = g.at([b[0], b[1]]);
             let (x1, y1) = g.at([b[2], b[3]]);
-            if (x1 - x0 + 1).saturating_mul(y1 - y0 + 1) > 64 {
+            if x1
+                .saturating_sub(x0)
+                .saturating_add(1)
+                .saturating_mul(y1.saturating_sub(y0).saturating_add(1))
+                > 64
+            {
                 g.big.push(i);
             } else {
                 for x in x0..=x1 {
@@ -465,7 +473,7 @@ pub fn assemble(d: &Drawing, tol: f64) -> Assembled {
         let k = r.bbox.map(q);
         for dx in 0..81 {
             let d = [dx % 3, dx / 3 % 3, dx / 9 % 3, dx / 27 % 3].map(|v| v as i64 - 1);
-            let key = [k[0] + d[0], k[1] + d[1], k[2] + d[2], k[3] + d[3]];
+            let key: [i64; 4] = std::array::from_fn(|i| k[i].saturating_add(d[i]));
             for &u in seen_boxes.get(&key).into_iter().flatten() {
                 let u: &Ring = &unique[u];
                 if (u.area.abs() - r.area.abs()).abs() <= 1e-3 * u.area.abs() + tol * tol
@@ -636,7 +644,7 @@ fn join(open: Vec<(Vec<P>, usize)>, tol: f64) -> Joined {
         let (cx, cy) = cell(p);
         for dx in -1..=1 {
             for dy in -1..=1 {
-                if let Some(v) = grid.get(&(cx + dx, cy + dy)) {
+                if let Some(v) = grid.get(&(cx.saturating_add(dx), cy.saturating_add(dy))) {
                     for &k in v {
                         if near(nodes[k], p, tol) {
                             return k;
