@@ -313,10 +313,18 @@ fn entity(
             if !(t0.is_finite() && t1.is_finite()) {
                 return d.skip("degenerate ellipses");
             }
-            while t1 <= t0 {
-                t1 += std::f64::consts::TAU;
+            // The sweep in (0, 2π] (adding 2π until t1 passes t0 never ends
+            // for a start of 1e300: found by the fuzzer). A full ellipse is
+            // written 0 to 2π.
+            let tau = std::f64::consts::TAU;
+            let raw = t1 - t0;
+            let mut sweep = raw.rem_euclid(tau);
+            if sweep <= 1e-12 || (raw - tau).abs() < 1e-9 {
+                sweep = tau;
             }
-            let full = (t1 - t0 - std::f64::consts::TAU).abs() < 1e-9;
+            let t0 = t0.rem_euclid(tau);
+            t1 = t0 + sweep;
+            let full = (sweep - tau).abs() < 1e-9;
             let at = |t: f64| {
                 [
                     c[0] + major[0] * t.cos() + minor[0] * t.sin(),
