@@ -145,14 +145,14 @@ struct SimRequest<'a> {
 
 /// A progress bar on the terminal for a long batch (none when stdout or
 /// stderr is not a terminal).
-fn progress_bar(n: usize, long: bool) -> Option<indicatif::ProgressBar> {
+fn progress_bar(n: usize, long: bool, what: &str) -> Option<indicatif::ProgressBar> {
     if !long || !std::io::stdout().is_terminal() || !std::io::stderr().is_terminal() {
         return None;
     }
     let pb = indicatif::ProgressBar::new(n as u64);
-    if let Ok(style) =
-        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} trials  {per_sec}  eta {eta}")
-    {
+    if let Ok(style) = indicatif::ProgressStyle::with_template(&format!(
+        "{{bar:40}} {{pos}}/{{len}} {what}  {{per_sec}}  eta {{eta}}"
+    )) {
         pb.set_style(style);
     }
     Some(pb)
@@ -227,7 +227,7 @@ fn simulate_cmd(req: SimRequest) -> Result<(), Failure> {
         });
     }
     let n = req.trials;
-    let pb = progress_bar(n, model != Model::Kinematic || n >= 200_000);
+    let pb = progress_bar(n, model != Model::Kinematic || n >= 200_000, "trials");
     let done = || {
         if let Some(p) = &pb {
             p.inc(1);
@@ -273,7 +273,7 @@ fn experiment_cmd(
         return Err(msg("--fence-friction needs at least one coefficient"));
     }
     let total = trials * frictions.len() * onejoc::sim::experiment::PAPER.len();
-    let pb = progress_bar(total, true);
+    let pb = progress_bar(total, true, "trials");
     let done = || {
         if let Some(p) = &pb {
             p.inc(1);
@@ -338,13 +338,7 @@ fn batch_cmd(
         AnalysisArg::Full => out::plan::Analysis::Full,
     };
     let t = std::time::Instant::now();
-    let pb = progress_bar(parts.len(), parts.len() > 1).inspect(|p| {
-        if let Ok(style) = indicatif::ProgressStyle::with_template(
-            "{bar:40} {pos}/{len} parts  {per_sec}  eta {eta}",
-        ) {
-            p.set_style(style);
-        }
-    });
+    let pb = progress_bar(parts.len(), parts.len() > 1, "parts");
     let next = AtomicUsize::new(0);
     let rows: Mutex<Vec<Option<out::batch::Row>>> = Mutex::new(vec![None; parts.len()]);
     std::thread::scope(|s| {

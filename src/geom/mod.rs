@@ -1,6 +1,7 @@
 //! Pure planar geometry: the convex hull and polygon primitives. Nothing
 //! here knows about parts, fences or plans.
 
+pub mod grid;
 pub mod hull;
 pub mod polygon;
 

@@ -3,6 +3,7 @@
 
 use nalgebra::Point2;
 
+use crate::geom::grid::{Box2, BoxGrid, EMPTY_BOX, overlap, union};
 use crate::geom::polygon::{
     REL_TOL, all_collinear, area_centroid, bbox_diag, cross, find_self_intersection, inside,
     segments_meet, signed_area,
@@ -148,88 +149,37 @@ pub(crate) fn validate_outline(
 /// Check a hole against the outline and the holes before it: strictly
 /// inside the outline, outside the other holes, no edges crossing or
 /// touching.
-type Box2 = [f64; 4];
-
 fn box_of(pts: &[Point2<f64>]) -> Box2 {
-    pts.iter().fold(
-        [
-            f64::INFINITY,
-            f64::INFINITY,
-            f64::NEG_INFINITY,
-            f64::NEG_INFINITY,
-        ],
-        |b, p| [b[0].min(p.x), b[1].min(p.y), b[2].max(p.x), b[3].max(p.y)],
-    )
-}
-
-fn overlap(a: &Box2, b: &Box2) -> bool {
-    a[0] <= b[2] && b[0] <= a[2] && a[1] <= b[3] && b[1] <= a[3]
+    pts.iter()
+        .fold(EMPTY_BOX, |b, p| union(b, [p.x, p.y, p.x, p.y]))
 }
 
 /// Checks holes one by one against the outline and the holes before them,
-/// in about linear time: edges and holes are kept in a grid of cells, so a
-/// hole is tested only against what lies near it (a perforated plate of
-/// 20,000 holes is checked in a fraction of a second, not hours).
+/// in about linear time: edges and holes are filed in grids of cells
+/// ([`BoxGrid`]), so a hole is tested only against what lies near it (a
+/// perforated plate of 20,000 holes is checked in a fraction of a second,
+/// not hours).
 pub(crate) struct HoleChecker<'a> {
     outline: &'a [Point2<f64>],
-    bounds: Box2,
-    cell: f64,
-    /// Outline edges by cell; edges spanning many cells are kept apart.
-    edge_cells: HashMap<(i64, i64), Vec<usize>>,
-    long_edges: Vec<usize>,
+    edges: BoxGrid,
     holes: Vec<(Vec<Point2<f64>>, Box2)>,
-    hole_cells: HashMap<(i64, i64), Vec<usize>>,
+    hole_grid: BoxGrid,
 }
-
-use std::collections::HashMap;
-
-/// Most cells one item is filed under; larger items are checked against
-/// everything (by bounding box first).
-const MAX_CELLS: i64 = 64;
 
 impl<'a> HoleChecker<'a> {
     pub(crate) fn new(outline: &'a [Point2<f64>], holes: usize) -> Self {
         let bounds = box_of(outline);
-        let size = (bounds[2] - bounds[0])
-            .max(bounds[3] - bounds[1])
-            .max(1e-300);
-        let per_side = ((holes + outline.len() / 4) as f64)
-            .sqrt()
-            .ceil()
-            .clamp(1.0, 4096.0);
-        let mut c = HoleChecker {
-            outline,
-            bounds,
-            cell: size / per_side,
-            edge_cells: HashMap::new(),
-            long_edges: Vec::new(),
-            holes: Vec::new(),
-            hole_cells: HashMap::new(),
-        };
+        let items = holes + outline.len() / 4;
+        let mut edges = BoxGrid::new(bounds, items);
         for i in 0..outline.len() {
-            let b = box_of(&[outline[i], outline[(i + 1) % outline.len()]]);
-            match c.cells(&b) {
-                Some(cells) => cells.for_each(|k| c.edge_cells.entry(k).or_default().push(i)),
-                None => c.long_edges.push(i),
-            }
+            edges.insert(i, &box_of(&[outline[i], outline[(i + 1) % outline.len()]]));
         }
-        c
-    }
-
-    /// The cells a box covers, unless there are too many.
-    fn cells(&self, b: &Box2) -> Option<impl Iterator<Item = (i64, i64)> + use<>> {
-        let q = |v: f64, o: f64| ((v - o) / self.cell).floor() as i64;
-        let (x0, x1) = (q(b[0], self.bounds[0]), q(b[2], self.bounds[0]));
-        let (y0, y1) = (q(b[1], self.bounds[1]), q(b[3], self.bounds[1]));
-        if x1
-            .saturating_sub(x0)
-            .saturating_add(1)
-            .saturating_mul(y1.saturating_sub(y0).saturating_add(1))
-            > MAX_CELLS
-        {
-            return None;
+        HoleChecker {
+            outline,
+            edges,
+            holes: Vec::new(),
+            hole_grid: BoxGrid::new(bounds, items),
         }
-        Some((x0..=x1).flat_map(move |x| (y0..=y1).map(move |y| (x, y))))
     }
 
     /// Add hole `k`: strictly inside the outline, crossing neither it nor
@@ -248,46 +198,13 @@ impl<'a> HoleChecker<'a> {
             return bad;
         }
         let n = self.outline.len();
-        let near_edges: Vec<usize> = match self.cells(&b) {
-            Some(cells) => {
-                let mut v: Vec<usize> = cells
-                    .filter_map(|k| self.edge_cells.get(&k))
-                    .flatten()
-                    .copied()
-                    .chain(self.long_edges.iter().copied())
-                    .collect();
-                v.sort_unstable();
-                v.dedup();
-                v
-            }
-            None => (0..n).collect(),
-        };
-        for i in near_edges {
+        for i in self.edges.near(&b) {
             let (a, c) = (self.outline[i], self.outline[(i + 1) % n]);
             if overlap(&b, &box_of(&[a, c])) && meets(&hole, a, c) {
                 return bad;
             }
         }
-        let near_holes: Vec<usize> = match self.cells(&b) {
-            Some(cells) => {
-                let mut v: Vec<usize> = cells
-                    .filter_map(|k| self.hole_cells.get(&k))
-                    .flatten()
-                    .copied()
-                    .collect();
-                v.sort_unstable();
-                v.dedup();
-                v
-            }
-            None => (0..self.holes.len()).collect(),
-        };
-        // Holes filed under too many cells are checked against every hole.
-        let big = self
-            .hole_cells
-            .get(&(i64::MIN, i64::MIN))
-            .cloned()
-            .unwrap_or_default();
-        for j in near_holes.into_iter().chain(big) {
+        for j in self.hole_grid.near(&b) {
             let (o, ob) = &self.holes[j];
             if !overlap(&b, ob) {
                 continue;
@@ -299,20 +216,7 @@ impl<'a> HoleChecker<'a> {
                 return bad;
             }
         }
-        let id = self.holes.len();
-        match self.cells(&b) {
-            Some(cells) => {
-                let cells: Vec<(i64, i64)> = cells.collect();
-                for k in cells {
-                    self.hole_cells.entry(k).or_default().push(id);
-                }
-            }
-            None => self
-                .hole_cells
-                .entry((i64::MIN, i64::MIN))
-                .or_default()
-                .push(id),
-        }
+        self.hole_grid.insert(self.holes.len(), &b);
         self.holes.push((hole, b));
         Ok(())
     }

@@ -7,6 +7,7 @@
 use std::collections::{BTreeMap, HashMap, HashSet};
 
 use super::flatten::P;
+use crate::geom::grid::{BoxGrid, EMPTY_BOX, union};
 
 /// Where a piece of geometry came from, for messages and for picking.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -223,24 +224,6 @@ fn centroid(r: &[P], area: f64) -> Option<P> {
     Some([cx / (6.0 * area), cy / (6.0 * area)])
 }
 
-/// The empty box, for folding.
-const EMPTY_BOX: [f64; 4] = [
-    f64::INFINITY,
-    f64::INFINITY,
-    f64::NEG_INFINITY,
-    f64::NEG_INFINITY,
-];
-
-/// The smallest box holding both.
-fn union(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
-    [
-        a[0].min(b[0]),
-        a[1].min(b[1]),
-        a[2].max(b[2]),
-        a[3].max(b[3]),
-    ]
-}
-
 fn bbox(r: &[P]) -> [f64; 4] {
     r.iter()
         .fold(EMPTY_BOX, |b, p| union(b, [p[0], p[1], p[0], p[1]]))
@@ -324,70 +307,6 @@ fn shape_key(pts: &[P], closed: bool, tol: f64) -> Vec<(i64, i64)> {
     }
 }
 
-/// Boxes filed by the cells of a grid they cover, for finding what lies
-/// around a point without looking at everything; boxes spanning too many
-/// cells are kept in one list that every query sees.
-struct BoxGrid {
-    origin: P,
-    cell: f64,
-    cells: HashMap<(i64, i64), Vec<usize>>,
-    big: Vec<usize>,
-}
-
-impl BoxGrid {
-    fn new(boxes: &[[f64; 4]]) -> BoxGrid {
-        let all = boxes.iter().fold(EMPTY_BOX, |b, r| union(b, *r));
-        let size = (all[2] - all[0]).max(all[3] - all[1]);
-        let per_side = (boxes.len() as f64).sqrt().ceil().clamp(1.0, 4096.0);
-        let mut g = BoxGrid {
-            origin: [all[0], all[1]],
-            cell: if size.is_finite() && size > 0.0 {
-                size / per_side
-            } else {
-                1.0
-            },
-            cells: HashMap::new(),
-            big: Vec::new(),
-        };
-        for (i, b) in boxes.iter().enumerate() {
-            let (x0, y0) = g.at([b[0], b[1]]);
-            let (x1, y1) = g.at([b[2], b[3]]);
-            if x1
-                .saturating_sub(x0)
-                .saturating_add(1)
-                .saturating_mul(y1.saturating_sub(y0).saturating_add(1))
-                > 64
-            {
-                g.big.push(i);
-            } else {
-                for x in x0..=x1 {
-                    for y in y0..=y1 {
-                        g.cells.entry((x, y)).or_default().push(i);
-                    }
-                }
-            }
-        }
-        g
-    }
-
-    fn at(&self, p: P) -> (i64, i64) {
-        (
-            ((p[0] - self.origin[0]) / self.cell).floor() as i64,
-            ((p[1] - self.origin[1]) / self.cell).floor() as i64,
-        )
-    }
-
-    /// The boxes that may hold `p`.
-    fn around(&self, p: P) -> impl Iterator<Item = usize> + '_ {
-        self.cells
-            .get(&self.at(p))
-            .into_iter()
-            .flatten()
-            .chain(self.big.iter())
-            .copied()
-    }
-}
-
 /// Assemble the drawing's pieces. `tol` is the join and snap tolerance
 /// (mm); loops smaller than `micro` across are dropped.
 pub fn assemble(d: &Drawing, tol: f64) -> Assembled {
@@ -395,38 +314,27 @@ pub fn assemble(d: &Drawing, tol: f64) -> Assembled {
     let mut a = Assembled::default();
     let mut counts: BTreeMap<&'static str, usize> = BTreeMap::new();
 
-    // 1. Duplicates: the same piece twice.
+    // 1. Duplicates (the same piece twice) are dropped; closed pieces are
+    // loops, open ones are joined end to end.
     let mut seen: HashSet<Vec<(i64, i64)>> = HashSet::new();
-    let mut pieces: Vec<&Piece> = Vec::new();
+    let mut rings: Vec<Ring> = Vec::new();
+    let mut open: Vec<(Vec<P>, usize)> = Vec::new();
     for p in &d.pieces {
         let closed = p.closed || (p.pts.len() > 2 && near(p.pts[0], p.pts[p.pts.len() - 1], tol));
-        let (pts, _) = snap(&p.pts, closed, tol);
+        let (pts, snapped) = snap(&p.pts, closed, tol);
         if pts.len() < 2 {
             *counts.entry("zero-length pieces removed").or_default() += 1;
             continue;
         }
-        if seen.insert(shape_key(&pts, closed, tol)) {
-            pieces.push(p);
-        } else {
+        if !seen.insert(shape_key(&pts, closed, tol)) {
             *counts.entry("duplicated entities removed").or_default() += 1;
-        }
-    }
-
-    // 2. Closed pieces are loops; open ones are joined end to end.
-    let mut rings: Vec<Ring> = Vec::new();
-    let mut open: Vec<(Vec<P>, usize)> = Vec::new();
-    for p in pieces {
-        let ends_meet = p.pts.len() > 2 && near(p.pts[0], p.pts[p.pts.len() - 1], tol);
-        if p.closed || ends_meet {
-            let (pts, s) = snap(&p.pts, true, tol);
-            *counts.entry("points snapped together").or_default() += s;
-            if pts.len() >= 3 {
-                rings.push(Ring::new(pts, vec![p.src]));
-            } else {
-                *counts.entry("zero-length pieces removed").or_default() += 1;
-            }
-        } else {
+        } else if !closed {
             open.push((p.pts.clone(), p.src));
+        } else if pts.len() >= 3 {
+            *counts.entry("points snapped together").or_default() += snapped;
+            rings.push(Ring::new(pts, vec![p.src]));
+        } else {
+            *counts.entry("zero-length pieces removed").or_default() += 1;
         }
     }
     let joined = join(open, tol);
@@ -492,7 +400,10 @@ pub fn assemble(d: &Drawing, tol: f64) -> Assembled {
     // 4. Nesting: each loop's parent is the smallest loop around it (the
     // loops are sorted largest first: the last one that contains it).
     let n = rings.len();
-    let grid = BoxGrid::new(&rings.iter().map(|r| r.bbox).collect::<Vec<_>>());
+    let mut grid = BoxGrid::new(rings.iter().fold(EMPTY_BOX, |b, r| union(b, r.bbox)), n);
+    for (i, r) in rings.iter().enumerate() {
+        grid.insert(i, &r.bbox);
+    }
     let mut parent: Vec<Option<usize>> = vec![None; n];
     for i in 0..n {
         parent[i] = grid

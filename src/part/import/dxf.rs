@@ -175,12 +175,27 @@ pub fn read(bytes: &[u8], o: &ImportOptions) -> Result<Drawing, String> {
     Ok(d)
 }
 
-fn name(e: &EntityType) -> String {
-    let kind = format!("{e:?}");
-    kind.split(['(', ' ', '{'])
-        .next()
-        .unwrap_or("?")
-        .to_uppercase()
+/// The entity's DXF type name. The kinds read are named directly; only a
+/// kind that is skipped pays for formatting (the crate has no name method).
+fn name(e: &EntityType) -> std::borrow::Cow<'static, str> {
+    match e {
+        EntityType::Line(_) => "LINE".into(),
+        EntityType::Arc(_) => "ARC".into(),
+        EntityType::Circle(_) => "CIRCLE".into(),
+        EntityType::Ellipse(_) => "ELLIPSE".into(),
+        EntityType::LwPolyline(_) => "LWPOLYLINE".into(),
+        EntityType::Polyline(_) => "POLYLINE".into(),
+        EntityType::Spline(_) => "SPLINE".into(),
+        EntityType::Insert(_) => "INSERT".into(),
+        other => {
+            let kind = format!("{other:?}");
+            kind.split(['(', ' ', '{'])
+                .next()
+                .unwrap_or("?")
+                .to_uppercase()
+                .into()
+        }
+    }
 }
 
 /// The arbitrary-axis rule for a 2D entity's coordinates: with the normal
@@ -460,7 +475,7 @@ fn entity(
                 }
             }
         }
-        other => d.skip(name(other)),
+        other => d.skip(name(other).into_owned()),
     }
 }
 
