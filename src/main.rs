@@ -333,6 +333,8 @@ fn batch_cmd(
             .map_or(1, |n| n.get())
             .min(parts.len().max(1)),
     };
+    // Options out of range are the command line's fault, not every part's.
+    args.options().validate().map_err(|e| msg(e.to_string()))?;
     let analysis = match analysis {
         AnalysisArg::Plan => out::plan::Analysis::Plan,
         AnalysisArg::Full => out::plan::Analysis::Full,

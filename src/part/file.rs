@@ -38,8 +38,26 @@ struct PartFile {
 type SpannedPoint = Spanned<Vec<f64>>;
 
 /// Read and validate a part file.
+/// The error for a CAD drawing given where a part file is wanted (it
+/// would fail as TOML at its first line, which says nothing useful).
+pub fn drawing_not_part(path: &Path) -> Option<PartFileError> {
+    let shown = path.display().to_string();
+    crate::part::import::Format::of(path).map(|_| {
+        PartFileError::new(
+            &shown,
+            "",
+            None,
+            "this is a CAD drawing, not a part file".into(),
+            &format!("make a part file from it: onejoc import {shown} -o PART.toml"),
+        )
+    })
+}
+
 pub fn load_part(path: &Path) -> Result<Part, PartFileError> {
     let shown = path.display().to_string();
+    if let Some(e) = drawing_not_part(path) {
+        return Err(e);
+    }
     let bytes = std::fs::read(path).map_err(|e| PartFileError::io(&shown, "part", &e))?;
     let text = String::from_utf8(bytes).map_err(|_| {
         PartFileError::new(

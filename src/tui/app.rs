@@ -1319,13 +1319,19 @@ impl App {
             .as_ref()
             .and_then(|p| p.file_stem())
             .map_or("part".to_string(), |s| s.to_string_lossy().into_owned());
-        match parse_part(&path, &text, &stem)
-            .map_err(|e| e.one_line())
-            .and_then(|part| {
-                PushFunction::from_part(&part)
-                    .map(|pf| (part, pf))
-                    .map_err(|e| format!("{path}: {e}"))
-            }) {
+        let parsed = match self
+            .part_path
+            .as_deref()
+            .and_then(crate::part::file::drawing_not_part)
+        {
+            Some(e) => Err(e.one_line()),
+            None => parse_part(&path, &text, &stem).map_err(|e| e.one_line()),
+        };
+        match parsed.and_then(|part| {
+            PushFunction::from_part(&part)
+                .map(|pf| (part, pf))
+                .map_err(|e| format!("{path}: {e}"))
+        }) {
             Ok((part, pf)) => {
                 if self.center_from_file {
                     self.opts.center_radius = part.center_uncertainty;
