@@ -37,6 +37,8 @@ struct Node {
     set: ClassSet,
     parent: usize,
     push: f64,
+    /// Stages from the start.
+    depth: usize,
 }
 
 /// Seen sets by size, for the dominance test. Universes of at most 64
@@ -115,14 +117,24 @@ fn found(pf: &PushFunction, opts: &PlanOptions, nodes: &[Node], i: usize) -> Bfs
 /// pruned search's plan (one the fence can execute, not proven shortest:
 /// the plan says so in a note).
 pub fn plan_bfs(pf: &PushFunction, opts: &PlanOptions) -> BfsResult {
+    plan_bfs_using(pf, opts, &Sweeper::new(pf, opts))
+}
+
+/// [`plan_bfs`] with the caller's sweeper for `opts` (its cache of the
+/// fence's reach is then shared with the caller's own search).
+pub(super) fn plan_bfs_using(
+    pf: &PushFunction,
+    opts: &PlanOptions,
+    sweeper: &Sweeper,
+) -> BfsResult {
     if !opts.fence_reach {
-        return bfs_with(pf, opts, true);
+        return deepening(pf, opts, sweeper, true);
     }
     let free = PlanOptions {
         fence_reach: false,
         ..opts.clone()
     };
-    match bfs_with(pf, &free, true) {
+    match deepening(pf, &free, &Sweeper::new(pf, &free), true) {
         BfsResult::Found(mut p) if super::reach::plan_ok(pf, &p, opts) => {
             p.options = opts.clone();
             BfsResult::Found(p)
@@ -132,8 +144,8 @@ pub fn plan_bfs(pf: &PushFunction, opts: &PlanOptions) -> BfsResult {
                 max_states: opts.max_states.min(EXACT_REACH_STATES),
                 ..opts.clone()
             };
-            match bfs_with(pf, &exact, false) {
-                BfsResult::Limit { states } => match bfs_with(pf, opts, true) {
+            match deepening(pf, &exact, sweeper, false) {
+                BfsResult::Limit { states } => match deepening(pf, opts, sweeper, true) {
                     BfsResult::Found(mut p) => {
                         p.options = opts.clone();
                         p.notes.push(format!(
@@ -173,42 +185,56 @@ pub fn quick_plan(pf: &PushFunction, opts: &PlanOptions, states: usize) -> Optio
             fence_reach: false,
             ..o.clone()
         };
-        match bfs_with(pf, &free, true) {
+        match deepening(pf, &free, &Sweeper::new(pf, &free), true) {
             BfsResult::Found(p) if super::reach::plan_ok(pf, &p, opts) => return Some(*p),
             BfsResult::Found(_) => {}
             _ => return None,
         }
     }
-    match bfs_with(pf, &o, true) {
+    match deepening(pf, &o, &Sweeper::new(pf, &o), true) {
         BfsResult::Found(p) => Some(*p),
         _ => None,
     }
 }
 
-fn bfs_with(pf: &PushFunction, opts: &PlanOptions, prune: bool) -> BfsResult {
+/// The search under a stage bound: breadth-first as the paper's rule
+/// asks, but a set is not kept when the stages already used plus the
+/// minimum-range-0 lower bound of what it still needs (exact on
+/// orientations alone, so a lower bound with the reach and any minimum
+/// range) exceed `target`. Every plan of at most `target` stages runs
+/// through kept sets only, and the kept sets are visited in the order of
+/// the unbounded search (the bound is monotone in the set: a set that holds
+/// a pruned one is pruned too, so dominance sees the same sets), so it
+/// finds exactly the plan the unbounded search finds, when that plan has at
+/// most `target` stages.
+struct Bounded<'a> {
+    lb: &'a LowerBound,
+    target: usize,
+    /// The least `depth + lower bound` of a set the bound cut, if any: the
+    /// next target worth trying.
+    cut: Option<usize>,
+}
+
+fn bfs_with(
+    pf: &PushFunction,
+    opts: &PlanOptions,
+    prune: bool,
+    sweeper: &Sweeper,
+    bound: &mut Bounded,
+) -> BfsResult {
     let q = pf.classes();
-    if q == 1 {
-        return assemble(pf, &[], opts, Planner::Bfs)
-            .map_or(BfsResult::Exhausted { states: 1 }, |p| {
-                BfsResult::Found(Box::new(p))
-            });
-    }
-    // When not even minimum range 0 orients the part (backchaining, exact
-    // and polynomial), no plan exists under any positive minimum range.
-    if LowerBound::new(pf, opts).is_none() {
-        return BfsResult::Exhausted { states: 0 };
-    }
     let start = ClassSet::full(q);
     let mut nodes: Vec<Node> = vec![Node {
         set: start.clone(),
         parent: usize::MAX,
         push: 0.0,
+        depth: 0,
     }];
     let mut seen: FxHashMap<ClassSet, usize> = FxHashMap::default();
     seen.insert(start, 0);
     let mut by_size = BySize::new(q);
-    let sweeper = Sweeper::new(pf, opts);
     let mut state: Vec<usize> = Vec::with_capacity(q);
+    let mut members: Vec<usize> = Vec::with_capacity(q);
     // New successors of one state: (width, |push|, push, set).
     let mut batch: Vec<(f64, f64, f64, ClassSet)> = Vec::new();
     let mut head = 0;
@@ -218,18 +244,29 @@ fn bfs_with(pf: &PushFunction, opts: &PlanOptions, prune: bool) -> BfsResult {
         }
         state.clear();
         state.extend(nodes[head].set.iter());
+        let depth = nodes[head].depth + 1;
         batch.clear();
-        sweeper.visit(&state, |r, alpha, next| {
+        sweeper.visit_unchecked(&state, |r, alpha, next| {
             if seen.contains_key(next) || (prune && by_size.dominated(next, &nodes)) {
                 return;
             }
-            let w = r.1 - r.0;
-            match batch.iter_mut().find(|b| &b.3 == next) {
-                Some(b) => {
-                    if (w, -alpha.abs()) > (b.0, -b.1) {
-                        *b = (w, alpha.abs(), alpha, next.clone());
-                    }
+            members.clear();
+            members.extend(next.iter());
+            let need = depth + bound.lb.of(&members);
+            if need > bound.target {
+                if sweeper.allowed(&state, alpha) {
+                    bound.cut = Some(bound.cut.map_or(need, |c| c.min(need)));
                 }
+                return;
+            }
+            let w = r.1 - r.0;
+            let better = |b: &(f64, f64, f64, ClassSet)| (w, -alpha.abs()) > (b.0, -b.1);
+            let at = batch.iter().position(|b| &b.3 == next);
+            if at.is_some_and(|k| !better(&batch[k])) || !sweeper.allowed(&state, alpha) {
+                return;
+            }
+            match at {
+                Some(k) => batch[k] = (w, alpha.abs(), alpha, next.clone()),
                 None => batch.push((w, alpha.abs(), alpha, next.clone())),
             }
         });
@@ -253,6 +290,7 @@ fn bfs_with(pf: &PushFunction, opts: &PlanOptions, prune: bool) -> BfsResult {
                 set: next,
                 parent: head,
                 push: alpha,
+                depth,
             });
             if single {
                 return found(pf, opts, &nodes, id);
@@ -267,6 +305,47 @@ fn bfs_with(pf: &PushFunction, opts: &PlanOptions, prune: bool) -> BfsResult {
     }
     BfsResult::Exhausted {
         states: nodes.len(),
+    }
+}
+
+/// The search by deepening stage bounds: the bound starts at the lower
+/// bound of the whole set and rises past the least value the previous pass
+/// cut, by steps that double (any bound at least the plan's length finds
+/// the same plan, see [`Bounded`], so overshooting costs only time, and
+/// doubling keeps the passes of a part with no plan few). Each pass visits
+/// only sets that can still make it in time. The state bound applies to
+/// each pass.
+fn deepening(pf: &PushFunction, opts: &PlanOptions, sweeper: &Sweeper, prune: bool) -> BfsResult {
+    let q = pf.classes();
+    if q == 1 {
+        return assemble(pf, &[], opts, Planner::Bfs)
+            .map_or(BfsResult::Exhausted { states: 1 }, |p| {
+                BfsResult::Found(Box::new(p))
+            });
+    }
+    // When not even minimum range 0 orients the part (backchaining, exact
+    // and polynomial), no plan exists under any positive minimum range.
+    let Some(lb) = LowerBound::new(pf, opts) else {
+        return BfsResult::Exhausted { states: 0 };
+    };
+    let mut target = lb.of(&(0..q).collect::<Vec<_>>());
+    let mut step = 1;
+    loop {
+        let mut bound = Bounded {
+            lb: &lb,
+            target,
+            cut: None,
+        };
+        match bfs_with(pf, opts, prune, sweeper, &mut bound) {
+            BfsResult::Exhausted { states } => match bound.cut {
+                Some(next) => {
+                    target = next.max(target + step);
+                    step *= 2;
+                }
+                None => return BfsResult::Exhausted { states },
+            },
+            other => return other,
+        }
     }
 }
 
@@ -285,6 +364,7 @@ pub fn plan_bfs_plain(pf: &PushFunction, opts: &PlanOptions) -> BfsResult {
         set: start.clone(),
         parent: usize::MAX,
         push: 0.0,
+        depth: 0,
     }];
     let mut seen: FxHashMap<ClassSet, usize> = FxHashMap::default();
     seen.insert(start, 0);
@@ -306,6 +386,7 @@ pub fn plan_bfs_plain(pf: &PushFunction, opts: &PlanOptions) -> BfsResult {
                 set: next,
                 parent: head,
                 push: alpha,
+                depth: nodes[head].depth + 1,
             });
             if single {
                 return found(pf, opts, &nodes, nodes.len() - 1);
@@ -320,5 +401,74 @@ pub fn plan_bfs_plain(pf: &PushFunction, opts: &PlanOptions) -> BfsResult {
     }
     BfsResult::Exhausted {
         states: nodes.len(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::part::Part;
+    use crate::part::samples::jittered_ngon;
+    use crate::plan::Preset;
+
+    /// The unbounded search the deepening one stands for.
+    fn unbounded(pf: &PushFunction, opts: &PlanOptions, prune: bool) -> BfsResult {
+        let lb = LowerBound::new(pf, opts).unwrap();
+        let mut bound = Bounded {
+            lb: &lb,
+            target: usize::MAX,
+            cut: None,
+        };
+        let r = bfs_with(pf, opts, prune, &Sweeper::new(pf, opts), &mut bound);
+        assert_eq!(bound.cut, None);
+        r
+    }
+
+    #[test]
+    fn deepening_finds_the_plan_the_unbounded_search_finds() {
+        let mut compared = 0;
+        for seed in 0..60 {
+            let v = jittered_ngon(4 + seed as usize % 7, 40.0, 0.7, seed);
+            let Ok(part) = Part::new("p", &v, None) else {
+                continue;
+            };
+            let pf = PushFunction::from_part(&part).unwrap();
+            if pf.classes() == 1 || LowerBound::new(&pf, &PlanOptions::default()).is_none() {
+                continue;
+            }
+            for preset in [Preset::Full, Preset::Right] {
+                for (min, reach) in [(0.0, false), (4.0, false), (0.0, true), (4.0, true)] {
+                    let opts = PlanOptions {
+                        min_range_deg: min,
+                        fence_reach: reach,
+                        max_states: 50_000,
+                        ..PlanOptions::with_preset(preset)
+                    };
+                    if LowerBound::new(&pf, &opts).is_none() {
+                        continue;
+                    }
+                    for prune in [true, false] {
+                        let sweeper = Sweeper::new(&pf, &opts);
+                        let a = deepening(&pf, &opts, &sweeper, prune);
+                        let b = unbounded(&pf, &opts, prune);
+                        match (&a, &b) {
+                            (BfsResult::Found(x), BfsResult::Found(y)) => {
+                                let px: Vec<f64> = x.stages.iter().map(|s| s.push).collect();
+                                let py: Vec<f64> = y.stages.iter().map(|s| s.push).collect();
+                                assert_eq!(
+                                    px, py,
+                                    "seed {seed} {preset:?} min {min} reach {reach}"
+                                );
+                                compared += 1;
+                            }
+                            (BfsResult::Exhausted { .. }, BfsResult::Exhausted { .. }) => {}
+                            (BfsResult::Limit { .. }, _) | (_, BfsResult::Limit { .. }) => {}
+                            _ => panic!("seed {seed} {preset:?} min {min}: {a:?} vs {b:?}"),
+                        }
+                    }
+                }
+            }
+        }
+        assert!(compared > 200, "only {compared} plans compared");
     }
 }

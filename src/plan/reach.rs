@@ -191,6 +191,40 @@ fn touch_tol(r: f64) -> f64 {
 /// the part drifts down, lands and is caught. `pf` is the part's (true)
 /// push function.
 pub fn landing(pf: &PushFunction, fence: &Fence, j: usize, x: f64, alpha: f64) -> ReachLanding {
+    landing_with(pf, &polar(pf), fence, j, x, alpha, true)
+}
+
+/// A hull vertex about the center: offset, distance, direction.
+struct Polar {
+    d: Vector2<f64>,
+    n: f64,
+    beta: f64,
+}
+
+fn polar(pf: &PushFunction) -> Vec<Polar> {
+    pf.hull
+        .iter()
+        .map(|p| {
+            let d = p - pf.center;
+            Polar {
+                d,
+                n: d.norm(),
+                beta: d.y.atan2(d.x),
+            }
+        })
+        .collect()
+}
+
+/// [`landing`] with the hull's polar form computed once.
+fn landing_with(
+    pf: &PushFunction,
+    polar: &[Polar],
+    fence: &Fence,
+    j: usize,
+    x: f64,
+    alpha: f64,
+    skip: bool,
+) -> ReachLanding {
     let s = pf.stable[j].angle;
     let h = pf.radius(s);
     let half = fence.length / 2.0;
@@ -201,8 +235,8 @@ pub fn landing(pf: &PushFunction, fence: &Fence, j: usize, x: f64, alpha: f64) -
     let pts: Vec<Vector2<f64>> = pf.hull.iter().map(|p| rot * (p - pf.center)).collect();
     let theta = s - alpha;
     let soft = pf.divergent_clearance(theta).min(rad(SOFT_LANDING_DEG));
-    let miss = return_meets(fence, center0, &pts, r, alpha, tol, soft);
-    let (lo, hi) = catch_extent(pf, theta);
+    let miss = return_meets(fence, center0, &pts, r, alpha, tol, soft, skip);
+    let (lo, hi) = catch_extent(pf, polar, theta);
     let xl = center0.x;
     let extent = (xl + lo, xl + hi);
     let (margin, end) = if half - extent.1 <= extent.0 + half {
@@ -230,6 +264,15 @@ pub fn landing(pf: &PushFunction, fence: &Fence, j: usize, x: f64, alpha: f64) -
 /// meets the part (hull points `pts` about `center0` at the release)
 /// drifting down the belt, or leaves it under itself. A part that comes
 /// down onto the fence's face within `soft` (radians) of 0° has landed.
+///
+/// Every step is taken when `skip` is false. With `skip`,
+/// steps where the part's bounding circle cannot have reached the fence's
+/// line yet are passed over: the center's height over the line changes at
+/// most at `v + omega (R |alpha| + D)` (belt `v`, push speed `omega`,
+/// rolling radius `R`, `D` a bound on the center's distance from the
+/// fence's origin over the return), so a gap `g` lasts at least
+/// `g / that` seconds. The answer is the same (a test compares them).
+#[allow(clippy::too_many_arguments)]
 fn return_meets(
     fence: &Fence,
     center0: Point2<f64>,
@@ -238,6 +281,7 @@ fn return_meets(
     alpha: f64,
     tol: f64,
     soft: f64,
+    skip: bool,
 ) -> Option<Miss> {
     let half = fence.length / 2.0;
     let v = fence.belt_speed;
@@ -248,34 +292,54 @@ fn return_meets(
     let n = ((alpha.abs() / rad(0.25)).max(v * tp / (0.005 * r)))
         .ceil()
         .clamp(1.0, 100_000.0) as usize;
-    let frame = |a: f64, p: Point2<f64>| {
-        let o = fence.pivot.fence_point(a, 0.0, 0.0);
-        let (sn, cs) = a.sin_cos();
-        let d = p - o;
-        (d.x * cs + d.y * sn, -d.x * sn + d.y * cs)
+    let rolling = match fence.pivot {
+        Pivot::Fixed => 0.0,
+        Pivot::Rolling { radius } => radius,
     };
+    // The fence's origin and the part's center in its frame at angle `a`.
+    let frame = |a: f64, p: Point2<f64>| {
+        let (sn, cs) = a.sin_cos();
+        let o = fence.pivot.fence_point(a, 0.0, 0.0);
+        let d = p - o;
+        (d.x * cs + d.y * sn, -d.x * sn + d.y * cs, sn, cs)
+    };
+    let o0 = fence.pivot.fence_point(alpha, 0.0, 0.0);
+    let reach = (center0 - o0).norm() + (v + w * rolling * alpha.abs()) * tp;
+    let rate = v + w * (rolling * alpha.abs() + reach);
+    let dt = tp / n as f64;
+    let mut uw: Vec<(f64, f64)> = Vec::with_capacity(pts.len());
     // Whether the part was wholly on the fence's face side at the last step.
     let mut above = true;
-    for k in 1..=n {
+    let mut k = 1;
+    while k <= n {
         let t = tp * k as f64 / n as f64;
         let a = alpha - alpha.signum() * w * t;
         let a = if k == n { 0.0 } else { a };
         let c = center0 - Vector2::new(0.0, v * t);
-        let (uc, wc) = frame(a, c);
+        let (uc, wc, sn, cs) = frame(a, c);
         if wc - r > tol || uc.abs() - r >= half {
             above = wc - r > tol || above;
+            // Steps the gap surely lasts through (with a margin for
+            // rounding) all take this branch with the gap still open.
+            let gap = wc - r - tol;
+            let ahead = if skip && gap > 0.0 && rate > 0.0 {
+                (0.9 * gap / (rate * dt)).floor().min(n as f64) as usize
+            } else {
+                0
+            };
+            k += 1 + ahead;
             continue;
         }
         // The hull in the fence's frame: the part meets the fence when the
         // fence's line crosses it within the fence.
-        let (sn, cs) = a.sin_cos();
         let (mut wmin, mut wmax) = (f64::INFINITY, f64::NEG_INFINITY);
         let (mut ulo, mut uhi) = (f64::INFINITY, f64::NEG_INFINITY);
         let m = pts.len();
-        let uw: Vec<(f64, f64)> = pts
-            .iter()
-            .map(|p| (uc + p.x * cs + p.y * sn, wc - p.x * sn + p.y * cs))
-            .collect();
+        uw.clear();
+        uw.extend(
+            pts.iter()
+                .map(|p| (uc + p.x * cs + p.y * sn, wc - p.x * sn + p.y * cs)),
+        );
         for i in 0..m {
             let (u0, w0) = uw[i];
             wmin = wmin.min(w0);
@@ -310,6 +374,7 @@ fn return_meets(
                 return Some(Miss::Under);
             }
         }
+        k += 1;
     }
     None
 }
@@ -317,7 +382,7 @@ fn return_meets(
 /// The part's extent along the fence (relative to its center) from relative
 /// orientation `theta` through its catch to the stable edge it ends on: the
 /// orientation sweeps the interval between them within their basin.
-fn catch_extent(pf: &PushFunction, theta: f64) -> (f64, f64) {
+fn catch_extent(pf: &PushFunction, polar: &[Polar], theta: f64) -> (f64, f64) {
     let (from, width) = match pf.push_index(theta) {
         Some(j) => {
             let st = &pf.stable[j];
@@ -332,27 +397,27 @@ fn catch_extent(pf: &PushFunction, theta: f64) -> (f64, f64) {
     // At relative orientation phi the world's +x is the part frame's
     // direction phi + pi/2 (DOMAIN.md's theta: the fence's normal in the part
     // frame); the extent is the support function there and opposite.
-    let hi = support_over(pf, from + FRAC_PI_2, width);
-    let lo = -support_over(pf, from - FRAC_PI_2, width);
+    let hi = support_over(polar, from + FRAC_PI_2, width);
+    let lo = -support_over(polar, from - FRAC_PI_2, width);
     (lo, hi)
 }
 
 /// The largest support value of the hull about its center over the
-/// directions `[from, from + width]` (CCW): exact, per vertex.
-fn support_over(pf: &PushFunction, from: f64, width: f64) -> f64 {
-    pf.hull
+/// directions `[from, from + width]` (CCW): exact, per vertex (a vertex
+/// whose direction lies in the interval reaches its distance; another one
+/// its projection on the nearer end).
+fn support_over(polar: &[Polar], from: f64, width: f64) -> f64 {
+    let (s0, c0) = from.sin_cos();
+    let (s1, c1) = (from + width).sin_cos();
+    polar
         .iter()
         .map(|p| {
-            let d = p - pf.center;
-            let n = d.norm();
-            if n == 0.0 {
-                return 0.0;
-            }
-            let beta = d.y.atan2(d.x);
-            if angle::ccw_dist(from, beta) <= width {
-                n
+            if p.n == 0.0 {
+                0.0
+            } else if angle::ccw_dist(from, p.beta) <= width {
+                p.n
             } else {
-                n * (from - beta).cos().max((from + width - beta).cos())
+                (p.d.x * c0 + p.d.y * s0).max(p.d.x * c1 + p.d.y * s1)
             }
         })
         .fold(f64::NEG_INFINITY, f64::max)
@@ -364,6 +429,7 @@ fn support_over(pf: &PushFunction, from: f64, width: f64) -> f64 {
 /// pushes repeat across states).
 pub struct ReachRule<'a> {
     pf: &'a PushFunction,
+    polar: Vec<Polar>,
     fence: Fence,
     cache: RefCell<FxHashMap<(usize, u64), bool>>,
 }
@@ -373,6 +439,7 @@ impl<'a> ReachRule<'a> {
     pub fn new(pf: &'a PushFunction, fence: Fence) -> ReachRule<'a> {
         ReachRule {
             pf,
+            polar: polar(pf),
             fence,
             cache: RefCell::new(FxHashMap::default()),
         }
@@ -392,7 +459,9 @@ impl<'a> ReachRule<'a> {
         }
         let stop = super::tilt_for_push(alpha).stop();
         let x = self.fence.at_stop(self.pf, j, stop);
-        let ok = landing(self.pf, &self.fence, j, x, alpha).miss.is_none();
+        let ok = landing_with(self.pf, &self.polar, &self.fence, j, x, alpha, true)
+            .miss
+            .is_none();
         self.cache.borrow_mut().insert(key, ok);
         ok
     }
@@ -627,5 +696,53 @@ impl ReachOut {
             self.stage,
             self.orientation_deg
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::part::Part;
+    use crate::part::samples::jittered_ngon;
+
+    #[test]
+    fn skipping_steps_of_the_return_changes_no_landing() {
+        let mut met = 0;
+        let mut total = 0;
+        for seed in 0..40u64 {
+            let v = jittered_ngon(3 + seed as usize % 9, 30.0, 0.8, seed);
+            let Ok(part) = Part::new("p", &v, None) else {
+                continue;
+            };
+            let pf = PushFunction::from_part(&part).unwrap();
+            for (k, pivot) in [Pivot::Fixed, Pivot::Rolling { radius: 12.0 }]
+                .into_iter()
+                .enumerate()
+            {
+                let m = Machine {
+                    pivot,
+                    belt_speed: [20.0, 60.0][(seed as usize + k) % 2],
+                    ..Machine::default()
+                };
+                let fence = Fence::new(&m, [4.0, 8.0][k] * max_radius(&pf));
+                let polar = polar(&pf);
+                for j in 0..pf.stable.len() {
+                    for i in 0..37 {
+                        let alpha = rad(-180.0 + 10.0 * i as f64 + 0.37);
+                        let stop = crate::plan::tilt_for_push(alpha).stop();
+                        let x = fence.at_stop(&pf, j, stop);
+                        let a = landing_with(&pf, &polar, &fence, j, x, alpha, false);
+                        let b = landing_with(&pf, &polar, &fence, j, x, alpha, true);
+                        assert_eq!(a, b, "seed {seed} edge {j} push {i}");
+                        met += usize::from(matches!(a.miss, Some(Miss::Met { .. })));
+                        total += 1;
+                    }
+                }
+            }
+        }
+        assert!(
+            met > total / 20 && met < total,
+            "{met} of {total} met the fence"
+        );
     }
 }

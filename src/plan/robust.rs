@@ -213,7 +213,8 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
     // sets that cannot reach a single orientation in the stages left (by
     // the minimum-range-0 lower bound) are skipped: exact, and it keeps the
     // layers small.
-    let target = match super::bfs::plan_bfs(pf, opts) {
+    let sweeper = Sweeper::new(pf, opts);
+    let target = match super::bfs::plan_bfs_using(pf, opts, &sweeper) {
         super::bfs::BfsResult::Found(p) => p.stages.len(),
         super::bfs::BfsResult::Exhausted { .. } => return Err(not()),
         super::bfs::BfsResult::Cancelled => {
@@ -234,7 +235,6 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
     let mut members_buf: Vec<usize> = Vec::with_capacity(q);
     // Tilt limits per stable edge at each stop, in degrees.
     let limits = tilt_table(pf);
-    let sweeper = Sweeper::new(pf, opts);
     let allowed = super::allowed_range(opts);
     let start = ClassSet::full(q);
     let mut nodes = vec![Node {
@@ -270,10 +270,23 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
             let all = members(pf, &state);
             let figures = Figures::new(pf, &all, &limits, allowed);
             let mut succ: Vec<(f64, [f64; 3], ClassSet)> = Vec::new();
-            sweeper.visit(&state, |r, alpha, set| {
-                // Sets already reached as early are not on a shortest plan
-                // through this state.
-                if index.get(set).is_some_and(|&id| nodes[id].depth <= depth) {
+            sweeper.visit_unchecked(&state, |r, alpha, set| {
+                match index.get(set) {
+                    // Sets already reached as early are not on a shortest
+                    // plan through this state.
+                    Some(&id) if nodes[id].depth <= depth => return,
+                    Some(_) => {}
+                    // Nor are new sets that cannot reach a single
+                    // orientation in the stages left.
+                    None => {
+                        members_buf.clear();
+                        members_buf.extend(set.iter());
+                        if depth + 1 + lb.of(&members_buf) > target {
+                            return;
+                        }
+                    }
+                }
+                if !sweeper.allowed(&state, alpha) {
                     return;
                 }
                 let e = figures.of(r, alpha);
@@ -303,13 +316,6 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
                 let set = succ[k0].2.clone();
                 let n_edges = (k1 - k0) as f64;
                 k0 = k1;
-                if !index.contains_key(&set) {
-                    members_buf.clear();
-                    members_buf.extend(set.iter());
-                    if depth + 1 + lb.of(&members_buf) > target {
-                        continue;
-                    }
-                }
                 let id = match index.get(&set) {
                     Some(&id) => id,
                     None => {

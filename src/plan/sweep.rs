@@ -85,6 +85,23 @@ impl<'a> Sweeper<'a> {
     /// Call `f(range, push, successor)` for every valid range of `state`,
     /// in sweep order, without allocating per range.
     pub fn visit(&self, state: &[usize], mut f: impl FnMut((f64, f64), f64, &ClassSet)) {
+        self.visit_unchecked(state, |r, alpha, set| {
+            if self.allowed(state, alpha) {
+                f(r, alpha, set);
+            }
+        });
+    }
+
+    /// Whether the fence can take push `alpha` from `state` (always, when
+    /// the plan ignores the fence's reach).
+    pub fn allowed(&self, state: &[usize], alpha: f64) -> bool {
+        self.reach.as_ref().is_none_or(|rr| rr.ok(state, alpha))
+    }
+
+    /// [`Sweeper::visit`] without the fence's reach: the caller checks
+    /// [`Sweeper::allowed`] for the successors it keeps (the check is the
+    /// costly part, and most successors are sets seen before).
+    pub fn visit_unchecked(&self, state: &[usize], mut f: impl FnMut((f64, f64), f64, &ClassSet)) {
         let pf = self.pf;
         let (lo, hi, min_w) = (self.lo, self.hi, self.min_w);
         let m = pf.stable.len();
@@ -136,14 +153,10 @@ impl<'a> Sweeper<'a> {
             count[c] += 1;
             set.insert(c);
         }
-        let reach = self.reach.as_ref();
         let mut record = |k: usize, set: &ClassSet| {
             if valid(k) {
                 let r = (bounds[k], bounds[k + 1]);
-                let alpha = 0.5 * (r.0 + r.1);
-                if reach.is_none_or(|rr| rr.ok(state, alpha)) {
-                    f(r, alpha, set);
-                }
+                f(r, 0.5 * (r.0 + r.1), set);
             }
         };
         let mv = |i: u32, up: bool, img: &mut [usize], count: &mut [u32], set: &mut ClassSet| {
