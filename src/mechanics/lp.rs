@@ -43,6 +43,28 @@ pub fn max_centered_mean(f: &[f64], d: &[[f64; 2]]) -> Option<CenteredMax> {
 /// program after another for centers a hair apart). A `warm` that is not a
 /// feasible basis of these points is ignored. On return it holds the
 /// optimal basis, or `None`.
+/// A basis of three points, its inverse and its weights (the distribution
+/// on those points with mean 0), when the points are distinct, in range
+/// and the weights nonnegative (up to rounding, clamped to 0).
+fn basis_inverse(d: &[[f64; 2]], b: [usize; 3]) -> Option<([[f64; 3]; 3], [f64; 3])> {
+    let distinct = b[0] != b[1] && b[1] != b[2] && b[0] != b[2];
+    if !(distinct && b.iter().all(|&i| i < d.len())) {
+        return None;
+    }
+    let binv = inverse3(b.map(|j| [1.0, d[j][0], d[j][1]]))?;
+    let xb = [binv[0][0], binv[1][0], binv[2][0]];
+    xb.iter()
+        .all(|&x| x >= -1e-12)
+        .then_some((binv, xb.map(|x| x.max(0.0))))
+}
+
+/// The weights of the distribution on basis `b`'s three points with mean
+/// 0, when it is one (see [`basis_inverse`]): a feasible point of the
+/// program whatever the values, so its value bounds the maximum below.
+pub fn basis_weights(d: &[[f64; 2]], b: [usize; 3]) -> Option<[f64; 3]> {
+    basis_inverse(d, b).map(|(_, xb)| xb)
+}
+
 pub fn max_centered_mean_warm(
     f: &[f64],
     d: &[[f64; 2]],
@@ -53,17 +75,9 @@ pub fn max_centered_mean_warm(
     if n == 0 {
         return None;
     }
-    let start = warm.take().and_then(|b| {
-        let distinct = b[0] != b[1] && b[1] != b[2] && b[0] != b[2];
-        if !(distinct && b.iter().all(|&i| i < n)) {
-            return None;
-        }
-        let binv = inverse3(b.map(|j| [1.0, d[j][0], d[j][1]]))?;
-        let xb = [binv[0][0], binv[1][0], binv[2][0]];
-        xb.iter()
-            .all(|&x| x >= -1e-12)
-            .then_some((b, binv, xb.map(|x| x.max(0.0))))
-    });
+    let start = warm
+        .take()
+        .and_then(|b| basis_inverse(d, b).map(|(binv, xb)| (b, binv, xb)));
     if let Some((basis, binv, xb)) = start {
         let big = 1.0 + f.iter().fold(0.0f64, |a, &v| a.max(v.abs())) * 2.0;
         return simplex(f, d, big, basis, binv, xb, warm);

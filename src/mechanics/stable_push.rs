@@ -50,13 +50,40 @@
 use nalgebra::{Point2, Vector2};
 
 use super::PushFunction;
-use super::lp::{CenteredMax, max_centered_mean, max_centered_mean_warm};
+use super::lp::{CenteredMax, basis_weights, max_centered_mean, max_centered_mean_warm};
 use super::tilt::{Stop, fence_map};
 use crate::part::Part;
 
 /// How far above zero a facet's worst value may be and still count as
 /// stable (rounding, in a wrench space of unit-size forces).
 pub const STABLE_TOL: f64 = 1e-9;
+
+/// Exact-test answers each thread remembers (then it starts afresh).
+const MEMO_SIZE: usize = 1 << 16;
+
+thread_local! {
+    static MEMO: std::cell::RefCell<rustc_hash::FxHashMap<(u64, u64, u64, u64), bool>> =
+        std::cell::RefCell::new(rustc_hash::FxHashMap::default());
+}
+
+/// A configuration's identity for the memo: every one built gets its own
+/// (clones share it, as they share their content); it takes no part in
+/// comparisons.
+#[derive(Debug, Clone, Copy)]
+struct Id(u64);
+
+impl Id {
+    fn fresh() -> Id {
+        static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+        Id(NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed))
+    }
+}
+
+impl PartialEq for Id {
+    fn eq(&self, _: &Id) -> bool {
+        true
+    }
+}
 
 /// Interior grid points of the default support sampling (boundary points
 /// come on top, at the same spacing).
@@ -119,6 +146,7 @@ pub struct PushConfig {
     rows: Vec<[f64; 3]>,
     /// Support offsets from the center.
     offsets: Vec<[f64; 2]>,
+    id: Id,
 }
 
 impl PushConfig {
@@ -177,6 +205,7 @@ impl PushConfig {
             r_max,
             rows,
             offsets,
+            id: Id::fresh(),
         }
     }
 
@@ -256,6 +285,28 @@ impl PushConfig {
 
     /// The exact test: `q` (sense `sigma`) is in `V_stable`.
     pub fn exact(&self, q: Point2<f64>, sigma: f64) -> bool {
+        self.exact_memo(q, sigma)
+    }
+
+    /// [`PushConfig::exact`] remembered per thread: the searches over the
+    /// belt speed, the fence angle and the fence length ask for many of the
+    /// same centers.
+    fn exact_memo(&self, q: Point2<f64>, sigma: f64) -> bool {
+        let key = (self.id.0, q.x.to_bits(), q.y.to_bits(), sigma.to_bits());
+        if let Some(v) = MEMO.with_borrow(|m| m.get(&key).copied()) {
+            return v;
+        }
+        let v = self.exact_uncached(q, sigma);
+        MEMO.with_borrow_mut(|m| {
+            if m.len() >= MEMO_SIZE {
+                m.clear();
+            }
+            m.insert(key, v);
+        });
+        v
+    }
+
+    fn exact_uncached(&self, q: Point2<f64>, sigma: f64) -> bool {
         thread_local! {
             // The wrenches and one facet's values, reused: the test runs
             // thousands of times per analysis. And each facet's last optimal
@@ -275,6 +326,22 @@ impl PushConfig {
                     *owner = me;
                     warm.clear();
                     warm.resize(self.rows.len(), None);
+                }
+                // A facet whose last worst distribution is still too much
+                // at `q` settles the test (the maximum is at least its
+                // value): three wrenches instead of all of them. (A margin
+                // over the tolerance for the weights' rounding.)
+                for (a, start) in self.rows.iter().zip(warm.iter()) {
+                    let Some(b) = *start else { continue };
+                    let Some(x) = basis_weights(&self.offsets, b) else {
+                        continue;
+                    };
+                    let v: f64 = (0..3)
+                        .map(|j| x[j] * dot3(a, &self.unit_wrench(self.support[b[j]], q, sigma)))
+                        .sum();
+                    if v > 2.0 * STABLE_TOL {
+                        return false;
+                    }
                 }
                 ws.clear();
                 ws.extend(self.support.iter().map(|&x| self.unit_wrench(x, q, sigma)));
@@ -555,5 +622,46 @@ mod tests {
         // A force up and away from the stop through the center: the stop
         // and the edge can give it.
         assert!(cfg.in_cone([-0.5, 1.0, 0.0]));
+    }
+
+    #[test]
+    fn remembered_and_warm_answers_are_the_cold_ones() {
+        // Centres a hair apart along rays (as the searches test them),
+        // each asked twice and interleaved between two configurations and
+        // two parts, so the memo, the warm bases and the early refusal all
+        // serve: every answer must be the cold program's.
+        let parts = [rect(), {
+            let v = crate::part::samples::jittered_ngon(9, 40.0, 0.5, 3);
+            let part = Part::new("n", &v, None).unwrap();
+            let pf = PushFunction::from_part(&part).unwrap();
+            (part, pf)
+        }];
+        let cfgs: Vec<PushConfig> = parts
+            .iter()
+            .flat_map(|(part, pf)| {
+                [Stop::Left, Stop::Right]
+                    .map(|stop| PushConfig::new(part, pf, pf.stable[0].edge, stop))
+            })
+            .collect();
+        let (mut stable, mut unstable) = (0, 0);
+        for ray in 0..24 {
+            let dir = Vector2::new((ray as f64 * 0.7).cos(), (ray as f64 * 0.7).sin());
+            for step in 0..80 {
+                let q = Point2::new(0.0, 10.0) + dir * (2.0 + 4.0 * step as f64);
+                for sigma in [1.0, -1.0] {
+                    for cfg in &cfgs {
+                        let cold = cfg.exact_value(q, sigma) <= STABLE_TOL;
+                        assert_eq!(cfg.exact(q, sigma), cold, "{q:?} {sigma}");
+                        assert_eq!(cfg.exact(q, sigma), cold, "{q:?} {sigma} again");
+                        if cold {
+                            stable += 1;
+                        } else {
+                            unstable += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(stable > 1000 && unstable > 1000, "{stable} {unstable}");
     }
 }
