@@ -34,6 +34,12 @@ pub struct Cli {
     /// dashboard).
     #[arg(long, value_name = "SEED")]
     pub trial: Option<u64>,
+    /// Geometric tolerance of every part loaded, in its units: dips of the
+    /// radius function shallower than this are merged, symmetry is found up
+    /// to it, and a part round within it has nothing to orient (default: the
+    /// part file's `tolerance`, else 0.01 mm; 0: exact).
+    #[arg(long, global = true, value_name = "LEN", value_parser = tolerance)]
+    pub part_tolerance: Option<f64>,
     #[command(flatten)]
     pub physics: PhysicsArgs,
     #[command(flatten)]
@@ -531,4 +537,16 @@ fn parse_size(s: &str) -> Result<(u16, u16), String> {
         return Err("columns and rows must be from 1 to 1000".into());
     }
     Ok((w, h))
+}
+
+fn tolerance(s: &str) -> Result<f64, String> {
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{s}` is not a length"))?;
+    if v.is_finite() && v >= 0.0 {
+        Ok(v)
+    } else {
+        Err(format!("the tolerance is a length >= 0, not {s}"))
+    }
 }

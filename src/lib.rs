@@ -44,5 +44,6 @@ pub fn default_part() -> part::Part {
         center_given: false,
         center_uncertainty: 0.0,
         holes: vec![],
+        tolerance: 0.01,
     })
 }

@@ -919,6 +919,9 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Some(t) = cli.part_tolerance {
+        onejoc::part::file::override_tolerance(t);
+    }
     match run(cli) {
         Ok(code) => code,
         Err(Failure::File(e)) => {

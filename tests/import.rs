@@ -473,9 +473,22 @@ fn the_shipped_dxf_imports_with_its_layer() {
 #[test]
 fn narrow_basins_from_flattened_curves_are_a_warning() {
     // The bracket's rounded corner, flattened to 0.05 mm, leaves a 2.1 mm
-    // facet that faces the center: a stable edge with a basin under 4°.
+    // facet that faces the center: a stable edge with a basin under 4°,
+    // whose dip is under the default 0.01 mm tolerance: merged, and said.
     let out = onejoc()
         .args(["import", "parts/bracket.svg"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("warning"), "{err}");
+    assert!(
+        err.contains("tolerance 0.01 mm: 1 stable orientation shallower than it merged into deeper neighbours"),
+        "{err}"
+    );
+    // Exact, it is a stable facet, and a warning.
+    let out = onejoc()
+        .args(["import", "parts/bracket.svg", "--part-tolerance", "0"])
         .output()
         .unwrap();
     assert!(out.status.success());

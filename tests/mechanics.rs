@@ -65,7 +65,12 @@ fn agrees_with_sampling(part: &Part, pf: &PushFunction, tol: f64) -> Result<(), 
 fn shipped_parts_agree_with_sampling() {
     for p in part_files() {
         let part = load_part(&p).unwrap();
-        let pf = PushFunction::from_part(&part).unwrap();
+        // Exact: the file's tolerance may merge shallow dips (tested below).
+        let exact = Part {
+            tolerance: 0.0,
+            ..part.clone()
+        };
+        let pf = PushFunction::from_part(&exact).unwrap();
         if part.name == "metastable quad" {
             // Sampling sees the metastable edge as a flat inflection: no
             // extremum, just as the push function treats it.
@@ -184,4 +189,94 @@ proptest! {
         prop_assume!(pf.stable.iter().all(|s| s.margin() > 1e-3));
         agrees_with_sampling(&part, &pf, 1e-6).map_err(TestCaseError::fail)?;
     }
+}
+
+/// The minima that survive merging dips shallower than `tol`, by a slow
+/// independent route: dense samples of `r` from the raw vertices, their
+/// extrema, and the adjacent (minimum, maximum) pair of smallest height
+/// difference removed while it is under `tol` (a linear scan each time),
+/// down to one pair. Also whether the last pair differs by less than `tol`.
+fn merged_by_sampling(part: &Part, tol: f64) -> (Vec<f64>, bool) {
+    let (v, c) = raw(part);
+    let (mins, maxs) = extrema(&v, c, 36_000);
+    let mut ext: Vec<(f64, f64, bool)> = mins
+        .iter()
+        .map(|&a| (a, common::radius(&v, c, a), true))
+        .chain(maxs.iter().map(|&a| (a, common::radius(&v, c, a), false)))
+        .collect();
+    ext.sort_by(|a, b| a.0.total_cmp(&b.0));
+    while ext.len() > 2 {
+        let n = ext.len();
+        let (i, g) = (0..n)
+            .map(|i| (i, (ext[i].1 - ext[(i + 1) % n].1).abs()))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap();
+        if g >= tol {
+            break;
+        }
+        let j = (i + 1) % n;
+        let (hi, lo) = (i.max(j), i.min(j));
+        ext.remove(hi);
+        ext.remove(lo);
+    }
+    let round = ext.len() == 2 && (ext[0].1 - ext[1].1).abs() < tol;
+    (ext.iter().filter(|e| e.2).map(|e| e.0).collect(), round)
+}
+
+#[test]
+fn merging_shallow_dips_agrees_with_sampling() {
+    // Many-sided jittered polygons (dips of every depth) at tolerances
+    // from none merged to round; and a rounded circle.
+    let mut merged_some = 0;
+    let mut rounds = 0;
+    for seed in 0..30u64 {
+        let n = 12 + (seed as usize * 7) % 40;
+        let v = onejoc::part::samples::jittered_ngon(n, 40.0, 0.3, seed);
+        let Ok(base) = Part::new("j", &v, None) else {
+            continue;
+        };
+        for tol in [0.01, 0.1, 0.5, 2.0, 5.0] {
+            let part = Part {
+                tolerance: tol,
+                ..base.clone()
+            };
+            let pf = PushFunction::from_part(&part).unwrap();
+            let (mins, round) = merged_by_sampling(&part, tol);
+            assert_eq!(pf.round, round, "seed {seed} tol {tol}");
+            assert_eq!(pf.stable.len(), mins.len(), "seed {seed} tol {tol}");
+            assert_eq!(pf.stable.len(), pf.divergent.len());
+            for s in &pf.stable {
+                let d = mins
+                    .iter()
+                    .map(|m| circ_dist(*m, s.angle))
+                    .fold(f64::INFINITY, f64::min);
+                assert!(
+                    d < 1e-6,
+                    "seed {seed} tol {tol}: {} not kept by sampling",
+                    s.angle
+                );
+            }
+            // Every orientation still lands in a kept basin.
+            let full: f64 = (0..pf.stable.len()).map(|j| pf.basin_width(j)).sum();
+            assert!((full - TAU).abs() < 1e-9, "basins cover {full}");
+            merged_some += usize::from(pf.merged > 0 && !pf.round);
+            rounds += usize::from(pf.round);
+        }
+    }
+    assert!(merged_some > 10 && rounds > 5, "{merged_some} {rounds}");
+    let circle: Vec<[f64; 2]> = (0..2000)
+        .map(|i| {
+            let a = i as f64 * TAU / 2000.0;
+            [
+                (50.0 * a.cos() * 1e6).round() / 1e6,
+                (50.0 * a.sin() * 1e6).round() / 1e6,
+            ]
+        })
+        .collect();
+    let part = Part {
+        tolerance: 0.01,
+        ..Part::new("washer", &circle, None).unwrap()
+    };
+    let pf = PushFunction::from_part(&part).unwrap();
+    assert!(pf.round && pf.classes() == 1);
 }

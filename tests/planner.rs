@@ -120,7 +120,12 @@ fn triangle_first_stage_is_a_true_shortest_first_stage() {
 #[test]
 fn every_shipped_plan_obeys_the_rule_and_executes_independently() {
     for path in part_files() {
-        let part = load_part(&path).unwrap();
+        // Exact: the independent execution sees every dip of the polygon,
+        // also those the file's tolerance merges.
+        let part = Part {
+            tolerance: 0.0,
+            ..load_part(&path).unwrap()
+        };
         let pf = PushFunction::from_part(&part).unwrap();
         let opts = rule();
         let p = the_plan(&pf, &opts);

@@ -107,6 +107,16 @@ pub struct PushFunction {
     pub metastable: Vec<MetastableEdge>,
     /// Symmetry order `k`: the step structure repeats every `2π / k`.
     pub period_k: usize,
+    /// The geometric tolerance (length units) it was built with: dips of
+    /// the radius function shallower than this were merged into their
+    /// deeper neighbours ([`PushFunction::with_tolerance`]).
+    pub tolerance: f64,
+    /// The radius function varies by less than the tolerance: the part is
+    /// round within it, and no orientation can be told from another (one
+    /// stable orientation and one divergent one remain).
+    pub round: bool,
+    /// Stable orientations merged away by the tolerance.
+    pub merged: usize,
     /// For the gap between divergent `j - 1` and `j` (gap 0 wraps), the
     /// stable edge inside it.
     gap_stable: Vec<usize>,
@@ -125,7 +135,123 @@ fn sign(x: f64) -> i8 {
 impl PushFunction {
     /// The push function of a validated part.
     pub fn from_part(part: &Part) -> Result<PushFunction, MechanicsError> {
-        PushFunction::new(convex_hull(&part.outline), part.center)
+        PushFunction::with_tolerance(convex_hull(&part.outline), part.center, part.tolerance)
+    }
+
+    /// [`PushFunction::new`] up to a geometric tolerance `tol` (length
+    /// units): a stable orientation whose dip below a neighbouring
+    /// divergent one is shallower than `tol` cannot hold the part against
+    /// a real fence (nor be told apart from its neighbour), so it is merged
+    /// with that divergent orientation into the deeper neighbouring basin.
+    /// The shallowest dip goes first, so the orientation that stays is
+    /// always the lower one: the part rolls through the dip to it. When the
+    /// whole radius function varies by less than `tol` the part is
+    /// [`round`](PushFunction::round). Symmetry is then looked for up to
+    /// the angles `tol` can turn an edge or a vertex by.
+    pub fn with_tolerance(
+        hull: Vec<Point2<f64>>,
+        c: Point2<f64>,
+        tol: f64,
+    ) -> Result<PushFunction, MechanicsError> {
+        let mut pf = PushFunction::new(hull, c)?;
+        if tol > 0.0 && tol.is_finite() {
+            pf.tolerance = tol;
+            pf.merge_shallow(tol);
+        }
+        Ok(pf)
+    }
+
+    /// The merging of [`PushFunction::with_tolerance`]: over the circle of
+    /// alternating minima (stable) and maxima (divergent), repeatedly
+    /// remove the adjacent pair with the smallest height difference while
+    /// it is under `tol` (a heap of pairs, checked when popped).
+    fn merge_shallow(&mut self, tol: f64) {
+        // The extrema in angular order: (height, stable?, index).
+        let mut ext: Vec<(f64, f64, bool, usize)> = self
+            .stable
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (s.angle, s.radius, true, i))
+            .chain(
+                self.divergent
+                    .iter()
+                    .enumerate()
+                    .map(|(i, d)| (d.angle, self.radius(d.angle), false, i)),
+            )
+            .collect();
+        ext.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let n = ext.len();
+        let mut prev: Vec<usize> = (0..n).map(|i| (i + n - 1) % n).collect();
+        let mut next: Vec<usize> = (0..n).map(|i| (i + 1) % n).collect();
+        let mut alive = vec![true; n];
+        let mut left = n;
+        let gap = |a: usize, b: usize| (ext[a].1 - ext[b].1).abs();
+        let key = |g: f64| std::cmp::Reverse(g.to_bits());
+        let mut heap: std::collections::BinaryHeap<(std::cmp::Reverse<u64>, usize, usize)> = (0..n)
+            .map(|i| (key(gap(i, (i + 1) % n)), i, (i + 1) % n))
+            .collect();
+        while left > 2 {
+            let Some((std::cmp::Reverse(bits), a, b)) = heap.pop() else {
+                break;
+            };
+            if f64::from_bits(bits) >= tol {
+                break;
+            }
+            if !(alive[a] && alive[b] && next[a] == b) {
+                continue;
+            }
+            // Remove a and b; their outer neighbours become adjacent.
+            let (p, q) = (prev[a], next[b]);
+            alive[a] = false;
+            alive[b] = false;
+            left -= 2;
+            next[p] = q;
+            prev[q] = p;
+            heap.push((key(gap(p, q)), p, q));
+        }
+        if left == n {
+            return;
+        }
+        let kept: Vec<usize> = (0..n).filter(|&i| alive[i]).collect();
+        let heights: Vec<f64> = kept.iter().map(|&i| ext[i].1).collect();
+        let spread = heights.iter().fold(f64::NEG_INFINITY, |a, &b| a.max(b))
+            - heights.iter().fold(f64::INFINITY, |a, &b| a.min(b));
+        self.merged = self.stable.len() - (left / 2);
+        let stable: Vec<StableEdge> = kept
+            .iter()
+            .filter(|&&i| ext[i].2)
+            .map(|&i| self.stable[ext[i].3].clone())
+            .collect();
+        let divergent: Vec<Divergent> = kept
+            .iter()
+            .filter(|&&i| !ext[i].2)
+            .map(|&i| self.divergent[ext[i].3].clone())
+            .collect();
+        self.stable = stable;
+        self.divergent = divergent;
+        self.round = left == 2 && spread < tol;
+        self.link_basins();
+        self.period_k = if self.round {
+            1
+        } else {
+            self.compute_symmetry()
+        };
+    }
+
+    /// Each stable edge's basin and each gap's stable edge, from the sorted
+    /// lists.
+    fn link_basins(&mut self) {
+        let nd = self.divergent.len();
+        let mut gap_stable = vec![0; nd];
+        for (i, s) in self.stable.iter_mut().enumerate() {
+            let j = self.divergent.partition_point(|d| d.angle < s.angle);
+            s.basin = (
+                self.divergent[(j + nd - 1) % nd].angle,
+                self.divergent[j % nd].angle,
+            );
+            gap_stable[j % nd] = i;
+        }
+        self.gap_stable = gap_stable;
     }
 
     /// The push function of a convex hull (CCW, no collinear triples) about
@@ -252,13 +378,6 @@ impl PushFunction {
             })
             .collect();
         stable.sort_by(|a, b| a.angle.total_cmp(&b.angle));
-        let nd = divergent.len();
-        let mut gap_stable = vec![0; nd];
-        for (i, s) in stable.iter_mut().enumerate() {
-            let j = divergent.partition_point(|d| d.angle < s.angle);
-            s.basin = (divergent[(j + nd - 1) % nd].angle, divergent[j % nd].angle);
-            gap_stable[j % nd] = i;
-        }
         let mut pf = PushFunction {
             hull,
             center: c,
@@ -267,8 +386,12 @@ impl PushFunction {
             divergent,
             metastable,
             period_k: 1,
-            gap_stable,
+            tolerance: 0.0,
+            round: false,
+            merged: 0,
+            gap_stable: Vec::new(),
         };
+        pf.link_basins();
         pf.period_k = pf.compute_symmetry();
         Ok(pf)
     }
@@ -277,7 +400,25 @@ impl PushFunction {
     /// onto itself within [`SYMMETRY_TOL_DEG`] (DOMAIN.md, "Symmetry").
     fn compute_symmetry(&self) -> usize {
         let m = self.stable.len();
-        let tol = angle::rad(SYMMETRY_TOL_DEG);
+        // A length tolerance turns an edge by up to 2 tol / its length and
+        // moves a vertex's direction by tol / its distance.
+        let turn = if self.tolerance > 0.0 {
+            let mh = self.hull.len();
+            let shortest = self
+                .stable
+                .iter()
+                .map(|s| (self.hull[(s.edge + 1) % mh] - self.hull[s.edge]).norm())
+                .fold(f64::INFINITY, f64::min);
+            let nearest = self
+                .divergent
+                .iter()
+                .map(|d| (self.hull[d.vertex] - self.center).norm())
+                .fold(f64::INFINITY, f64::min);
+            (2.0 * self.tolerance / shortest).max(self.tolerance / nearest)
+        } else {
+            0.0
+        };
+        let tol = angle::rad(SYMMETRY_TOL_DEG).max(turn);
         (1..=m)
             .rev()
             .find(|&k| {
@@ -362,6 +503,9 @@ impl PushFunction {
 
     /// The width of stable edge `j`'s basin, radians.
     pub fn basin_width(&self, j: usize) -> f64 {
+        if self.divergent.len() == 1 {
+            return TAU;
+        }
         let b = self.stable[j].basin;
         angle::ccw_dist(b.0, b.1)
     }

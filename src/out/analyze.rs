@@ -69,6 +69,12 @@ pub struct AnalysisOut {
     pub period_deg: f64,
     /// Stable orientations a plan must tell apart (stable edges / k).
     pub classes: usize,
+    /// The geometric tolerance, length units.
+    pub tolerance: f64,
+    /// Shallow stable orientations merged by it.
+    pub merged: usize,
+    /// Round within the tolerance: nothing to orient.
+    pub round: bool,
     /// The compact push-function diagram.
     pub diagram: String,
 }
@@ -87,11 +93,12 @@ pub fn analysis(part: &Part, pf: &PushFunction) -> AnalysisOut {
         stable: pf
             .stable
             .iter()
-            .map(|s| StableOut {
+            .enumerate()
+            .map(|(j, s)| StableOut {
                 edge: s.edge,
                 angle_deg: out_deg(s.angle),
                 basin_deg: [out_deg(s.basin.0), out_deg(s.basin.1)],
-                basin_width_deg: r9(deg(crate::angle::ccw_dist(s.basin.0, s.basin.1))),
+                basin_width_deg: r9(deg(pf.basin_width(j))),
                 margin: r9(s.margin()),
                 radius: r9(s.radius),
             })
@@ -108,6 +115,9 @@ pub fn analysis(part: &Part, pf: &PushFunction) -> AnalysisOut {
             .collect(),
         divergent_deg: pf.divergent.iter().map(|d| out_deg(d.angle)).collect(),
         period_deg: r9(deg(pf.period())),
+        tolerance: pf.tolerance,
+        merged: pf.merged,
+        round: pf.round,
         classes: pf.classes(),
         diagram: diagram(pf, DIAGRAM_WIDTH),
     }
@@ -176,6 +186,11 @@ pub fn analysis_text(a: &AnalysisOut) -> String {
         a.stable.len(),
         a.classes
     );
+    let _ = writeln!(
+        s,
+        "{}",
+        tolerance_line(a.tolerance, &a.units, a.merged, a.round)
+    );
     let _ = writeln!(s);
     let _ = writeln!(s, "push function (x stable, | divergent, o wrap at 360°):");
     let _ = writeln!(s, "  {}", a.diagram);
@@ -186,4 +201,21 @@ pub fn analysis_text(a: &AnalysisOut) -> String {
         w = a.diagram.chars().count().saturating_sub(2)
     );
     s
+}
+
+/// What the geometric tolerance did, in words.
+pub fn tolerance_line(tol: f64, units: &str, merged: usize, round: bool) -> String {
+    let t = format!("{} {units}", super::sig9(tol));
+    if round {
+        format!("round within {t}: nothing to orient (every orientation looks the same to a fence)")
+    } else if tol == 0.0 {
+        "tolerance 0: every dip of the radius function counts".into()
+    } else if merged == 0 {
+        format!("tolerance {t}: no dip of the radius function is shallower")
+    } else {
+        format!(
+            "tolerance {t}: {merged} stable orientation{} shallower than it merged into deeper neighbours",
+            if merged == 1 { "" } else { "s" }
+        )
+    }
 }

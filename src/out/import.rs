@@ -73,6 +73,15 @@ pub fn summary(source: &str, imp: &Imported, part: &Part, pf: Option<&PushFuncti
                 (b - a).norm(),
             ));
         }
+        if pf.merged > 0 || pf.round {
+            s.push_str(&crate::out::analyze::tolerance_line(
+                pf.tolerance,
+                "mm",
+                pf.merged,
+                pf.round,
+            ));
+            s.push('\n');
+        }
     }
     s
 }

@@ -5,6 +5,7 @@
 //! units = "mm"                   # optional; default "mm"
 //! vertices = [[0, 0], [60, 0], [0, 30]]   # >= 3 points, either winding
 //! center = [20, 10]              # optional; default: area centroid
+//! tolerance = 0.01               # optional; default 0.01 mm in the units
 //! ```
 //!
 //! Every error names the file, the line and column, shows the line with a
@@ -31,7 +32,18 @@ struct PartFile {
     vertices: Spanned<Vec<Spanned<Vec<f64>>>>,
     center: Option<Spanned<Vec<f64>>>,
     center_uncertainty: Option<Spanned<f64>>,
+    tolerance: Option<Spanned<f64>>,
     holes: Option<Spanned<Vec<Spanned<Vec<SpannedPoint>>>>>,
+}
+
+/// The command line's `--tolerance`, for every part file this process
+/// reads (set once, before the first).
+static TOLERANCE: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
+
+/// Make `tol` the geometric tolerance of every part file read from now on
+/// (the command line's `--tolerance`); only the first call counts.
+pub fn override_tolerance(tol: f64) {
+    let _ = TOLERANCE.set(tol);
 }
 
 /// A point as written in the file, with its place.
@@ -228,6 +240,34 @@ pub fn parse_part(path: &str, text: &str, default_name: &str) -> Result<Part, Pa
         }
         part.units = u.to_string();
     }
+    let r = part.max_radius();
+    part.tolerance = super::default_tolerance(&part.units, r).0;
+    if let Some(&v) = TOLERANCE.get() {
+        if v > super::MAX_TOLERANCE_RADII * r {
+            return Err(err(
+                None,
+                format!(
+                    "--part-tolerance {v} is more than a tenth of the part's largest radius ({})",
+                    crate::out::sig9(r)
+                ),
+                "give the part's geometric tolerance in its units, e.g. --part-tolerance 0.01 (0: exact)",
+            ));
+        }
+        part.tolerance = v;
+    } else if let Some(t) = &file.tolerance {
+        let v = *t.get_ref();
+        if !(v.is_finite() && v >= 0.0 && v <= super::MAX_TOLERANCE_RADII * r) {
+            return Err(err(
+                Some(t.span()),
+                format!(
+                    "`tolerance` must be a length from 0 to {} (a tenth of the part's largest radius), found {v}",
+                    crate::out::sig9(super::MAX_TOLERANCE_RADII * r)
+                ),
+                "give the part's geometric tolerance in its units, e.g. tolerance = 0.01 (0: exact)",
+            ));
+        }
+        part.tolerance = v;
+    }
     Ok(part)
 }
 
@@ -240,7 +280,7 @@ fn looks_like_a_plan(text: &str) -> bool {
 
 fn toml_help(msg: &str) -> &'static str {
     if msg.contains("unknown field") {
-        "the keys of a part file are name, units, vertices, holes, center and center_uncertainty"
+        "the keys of a part file are name, units, vertices, holes, center, center_uncertainty and tolerance"
     } else if msg.contains("missing field") {
         "add vertices = [[x, y], ...] with at least three points"
     } else if msg.contains("invalid length") || msg.contains("expected an array") {

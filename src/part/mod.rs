@@ -37,7 +37,38 @@ pub struct Part {
     pub center_uncertainty: f64,
     /// Holes (each CCW): they move the area centroid, not the hull.
     pub holes: Vec<Vec<Point2<f64>>>,
+    /// Geometric tolerance, length units: features of the radius function
+    /// shallower than this are merged ([`crate::mechanics::PushFunction::with_tolerance`]).
+    /// 0 (exact) for parts built in code; part files default to
+    /// [`default_tolerance`] of their units.
+    pub tolerance: f64,
 }
+
+/// The default geometric tolerance: 0.01 mm in the part's units (about
+/// what a machined or moulded part holds, and below what a fence can feel),
+/// or, for units it does not know, 2e-4 of the part's largest radius (0.01
+/// on a part of radius 50). `None` names no known unit.
+pub fn default_tolerance(units: &str, max_radius: f64) -> (f64, bool) {
+    let mm = match units.trim().to_ascii_lowercase().as_str() {
+        "mm" | "millimeter" | "millimeters" | "millimetre" | "millimetres" => Some(1.0),
+        "cm" => Some(10.0),
+        "m" | "meter" | "meters" | "metre" | "metres" => Some(1000.0),
+        "um" | "µm" | "micron" | "microns" => Some(1e-3),
+        "in" | "inch" | "inches" | "\"" => Some(25.4),
+        "mil" | "thou" => Some(0.0254),
+        "ft" | "foot" | "feet" => Some(304.8),
+        "pt" => Some(25.4 / 72.0),
+        _ => None,
+    };
+    match mm {
+        Some(per) => (0.01 / per, true),
+        None => (2e-4 * max_radius, false),
+    }
+}
+
+/// Largest geometric tolerance accepted, as a fraction of the part's
+/// largest radius (beyond it the tolerance would merge the part's shape).
+pub const MAX_TOLERANCE_RADII: f64 = 0.1;
 
 impl Part {
     /// Validate raw vertices (either winding) and an optional center.
@@ -99,6 +130,7 @@ impl Part {
             center: c,
             center_given: center.is_some(),
             center_uncertainty: 0.0,
+            tolerance: 0.0,
             holes: hole_pts,
         })
     }

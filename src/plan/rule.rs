@@ -227,7 +227,12 @@ pub fn assemble(
     let all = members(pf, &state);
     let (_, final_warnings) = edge_warnings(pf, &all, final_tilt_angle);
     let mut notes = Vec::new();
-    if pf.classes() == 1 {
+    if pf.round {
+        notes.push(format!(
+            "the part is round within its tolerance ({}): nothing to orient, every orientation looks the same to a fence",
+            crate::out::sig9(pf.tolerance)
+        ));
+    } else if pf.classes() == 1 {
         notes.push(format!(
             "the push function has period {}°: the part is already oriented up to symmetry after the first catch",
             round_deg(deg(pf.period()))

@@ -159,5 +159,10 @@ pub fn rounded_circle(n: usize) -> String {
             format!("[{:.6}, {:.6}]", 50.0 * a.cos(), 50.0 * a.sin())
         })
         .collect();
-    format!("name = \"washer\"\nvertices = [{}]\n", v.join(", "))
+    // Exact (tolerance 0): at the default 0.01 mm it is round, answered at
+    // once, and the tests that need a slow planner would not have one.
+    format!(
+        "name = \"washer\"\ntolerance = 0\nvertices = [{}]\n",
+        v.join(", ")
+    )
 }
