@@ -1315,3 +1315,66 @@ fn hostile_flags_and_plan_values_are_clear_errors() {
         assert!(!out_dir.exists());
     }
 }
+
+#[test]
+fn a_part_round_within_its_tolerance_has_nothing_to_orient() {
+    // A washer exported with 6 decimals: 10,000 facets whose dips are
+    // rounding noise, a micrometre deep.
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("washer.toml");
+    let v: Vec<String> = (0..10_000)
+        .map(|i| {
+            let a = i as f64 * std::f64::consts::TAU / 10_000.0;
+            format!("[{:.6}, {:.6}]", 25.0 * a.cos(), 25.0 * a.sin())
+        })
+        .collect();
+    let text = format!("vertices = [{}]\n", v.join(", "));
+    std::fs::write(&p, &text).unwrap();
+    let out = text_of(onejoc().arg("analyze").arg(&p));
+    assert!(
+        out.contains("round within 0.01 mm: nothing to orient"),
+        "{out}"
+    );
+    let json: Value =
+        serde_json::from_str(&text_of(onejoc().args(["analyze", "--json"]).arg(&p))).unwrap();
+    assert_eq!(json["round"], true);
+    assert_eq!(json["classes"], 1);
+    let plan: Value =
+        serde_json::from_str(&text_of(onejoc().args(["plan", "--json"]).arg(&p))).unwrap();
+    assert_eq!(plan["orientable"], true);
+    assert_eq!(plan["stages"].as_array().unwrap().len(), 0);
+    assert!(
+        plan["notes"][0]
+            .as_str()
+            .unwrap()
+            .contains("round within its tolerance")
+    );
+    // Exact, its 2,500 orientations are more than the planners take: a
+    // search limit with the fix, not half a minute and a gigabyte.
+    let out = onejoc()
+        .args(["plan", "--part-tolerance", "0"])
+        .arg(&p)
+        .output()
+        .unwrap();
+    let s = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        s.contains("search limit reached: 2500 stable orientations to tell apart"),
+        "{s}"
+    );
+    // A tolerance in the file is used, and a bad one is an error at its line.
+    std::fs::write(&p, format!("tolerance = 0.000001\n{text}")).unwrap();
+    let out = text_of(onejoc().arg("analyze").arg(&p));
+    assert!(out.contains("tolerance 0.000001 mm:"), "{out}");
+    std::fs::write(&p, format!("tolerance = -1\n{text}")).unwrap();
+    let out = onejoc().arg("analyze").arg(&p).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("`tolerance` must be a length from 0 to") && err.contains(":1:"),
+        "{err}"
+    );
+}
+
+fn text_of(c: &mut Command) -> String {
+    String::from_utf8(stdout_of(c.output().unwrap())).unwrap()
+}

@@ -7,7 +7,7 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use common::pty::{Session, rounded_circle};
+use common::pty::{Session, noisy_circle, rounded_circle};
 use onejoc::part::load_part;
 use onejoc::plan::PlanOptions;
 use onejoc::plan::file::load_plan;
@@ -150,10 +150,10 @@ fn the_screen_comes_up_before_the_plan_and_planning_can_be_cancelled() {
 
 #[test]
 fn a_cancelled_planning_job_stops_early() {
-    // The near-circle that takes the planner half a minute.
+    // A near-circle the planner searches for seconds.
     let dir = tempfile::tempdir().unwrap();
-    let p = dir.path().join("washer.toml");
-    std::fs::write(&p, rounded_circle(10_000)).unwrap();
+    let p = dir.path().join("noisy.toml");
+    std::fs::write(&p, noisy_circle(300)).unwrap();
     let part = load_part(&p).unwrap();
     let (_, fx) = App::new(Init::new(part, Some(p), PlanOptions::default())).unwrap();
     let job = fx

@@ -67,15 +67,25 @@ impl BySize {
         }
     }
 
-    /// Whether some seen set of 2 or more classes lies inside `t`.
-    fn dominated(&self, t: &ClassSet, nodes: &[Node]) -> bool {
+    /// Whether some seen set of 2 or more classes lies inside `t`; `work`
+    /// grows by the sets compared.
+    fn dominated(&self, t: &ClassSet, nodes: &[Node], work: &mut u64) -> bool {
         let size = t.len();
-        if self.small {
+        let mut seen = 0u64;
+        let found = if self.small {
             let tw = !t.word0();
-            (2..size).any(|k| self.words[k].iter().any(|w| w & tw == 0))
+            (2..size).any(|k| {
+                seen += self.words[k].len() as u64;
+                self.words[k].iter().any(|w| w & tw == 0)
+            })
         } else {
-            (2..size).any(|k| self.nodes[k].iter().any(|&i| nodes[i].set.is_subset(t)))
-        }
+            (2..size).any(|k| {
+                seen += self.nodes[k].len() as u64 * (1 + size as u64 / 64);
+                self.nodes[k].iter().any(|&i| nodes[i].set.is_subset(t))
+            })
+        };
+        *work += seen;
+        found
     }
 }
 
@@ -213,6 +223,8 @@ struct Bounded<'a> {
     /// The least `depth + lower bound` of a set the bound cut, if any: the
     /// next target worth trying.
     cut: Option<usize>,
+    /// Work done so far by every pass ([`WORK_PER_STATE`]).
+    work: u64,
 }
 
 fn bfs_with(
@@ -238,20 +250,30 @@ fn bfs_with(
     // New successors of one state: (width, |push|, push, set).
     let mut batch: Vec<(f64, f64, f64, ClassSet)> = Vec::new();
     let mut head = 0;
+    let mut work = 0u64;
     while head < nodes.len() {
         if super::control::checkpoint(1) {
             return BfsResult::Cancelled;
         }
+        if bound.work + work > opts.max_states as u64 * WORK_PER_STATE {
+            bound.work += work;
+            return BfsResult::Limit {
+                states: nodes.len(),
+            };
+        }
+        work += (state.len() * pf.divergent.len()) as u64;
         state.clear();
         state.extend(nodes[head].set.iter());
         let depth = nodes[head].depth + 1;
         batch.clear();
         sweeper.visit_unchecked(&state, |r, alpha, next| {
-            if seen.contains_key(next) || (prune && by_size.dominated(next, &nodes)) {
+            work += 1;
+            if seen.contains_key(next) || (prune && by_size.dominated(next, &nodes, &mut work)) {
                 return;
             }
             members.clear();
             members.extend(next.iter());
+            work += members.len() as u64;
             let need = depth + bound.lb.of(&members);
             if need > bound.target {
                 if sweeper.allowed(&state, alpha) {
@@ -279,7 +301,7 @@ fn bfs_with(
                 .then(x.1.total_cmp(&y.1))
         });
         for (_, _, alpha, next) in batch.drain(..) {
-            if prune && by_size.dominated(&next, &nodes) {
+            if prune && by_size.dominated(&next, &nodes, &mut work) {
                 continue;
             }
             let single = next.len() == 1;
@@ -303,10 +325,19 @@ fn bfs_with(
         }
         head += 1;
     }
+    bound.work += work;
     BfsResult::Exhausted {
         states: nodes.len(),
     }
 }
+
+/// The work one search may do per state of its bound (`max_states`), over
+/// all its passes: successors looked at, seen sets compared for dominance,
+/// sweep events, classes bounded. A search that reaches it ends as if it
+/// had reached its state bound: a part with many orientations to tell
+/// apart can cost a great deal per state, and the state bound alone would
+/// not bound the time. At the default million states, a few seconds.
+pub const WORK_PER_STATE: u64 = 3000;
 
 /// The search by deepening stage bounds: the bound starts at the lower
 /// bound of the whole set and rises past the least value the previous pass
@@ -330,13 +361,17 @@ fn deepening(pf: &PushFunction, opts: &PlanOptions, sweeper: &Sweeper, prune: bo
     };
     let mut target = lb.of(&(0..q).collect::<Vec<_>>());
     let mut step = 1;
+    let mut work = 0;
     loop {
         let mut bound = Bounded {
             lb: &lb,
             target,
             cut: None,
+            work,
         };
-        match bfs_with(pf, opts, prune, sweeper, &mut bound) {
+        let found = bfs_with(pf, opts, prune, sweeper, &mut bound);
+        work = bound.work;
+        match found {
             BfsResult::Exhausted { states } => match bound.cut {
                 Some(next) => {
                     target = next.max(target + step);
@@ -418,6 +453,7 @@ mod tests {
             lb: &lb,
             target: usize::MAX,
             cut: None,
+            work: 0,
         };
         let r = bfs_with(pf, opts, prune, &Sweeper::new(pf, opts), &mut bound);
         assert_eq!(bound.cut, None);

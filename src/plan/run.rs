@@ -24,6 +24,9 @@ pub enum Which {
 pub fn run(pf: &PushFunction, opts: &PlanOptions, which: Which) -> Result<PlanOutcome, String> {
     opts.validate().map_err(|e| e.to_string())?;
     crate::limits::fence_fits(&opts.machine, super::reach::max_radius(pf))?;
+    if let Some(out) = super::search::too_many_orientations(pf) {
+        return Ok(out);
+    }
     let backchain = || match backchain::plan_backchain(pf, opts) {
         Ok(p) if !opts.fence_reach || super::reach::plan_ok(pf, &p, opts) => PlanOutcome::Plan(p),
         Ok(p) => PlanOutcome::NotOrientable {

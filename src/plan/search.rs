@@ -28,11 +28,34 @@ pub fn plan(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
 /// most robust shortest plan under the rule otherwise (falling back to the
 /// breadth-first search if the robust search hits its state bound).
 pub fn plan_auto(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
+    if let Some(out) = too_many_orientations(pf) {
+        return out;
+    }
     let out = plan_auto_inner(pf, opts);
     if super::control::cancelled() {
         return cancelled();
     }
     out
+}
+
+/// The most stable orientations (modulo symmetry) the planners take: a
+/// plan must tell them all apart, each stage costs time in their number
+/// times the divergent orientations, and a plan can need as many stages.
+/// Parts beyond it are almost always dips a fence cannot feel (an exact
+/// CAD circle): a tolerance merges them.
+pub const MAX_ORIENTATIONS: usize = 500;
+
+/// The answer for a part with more than [`MAX_ORIENTATIONS`] orientations
+/// to tell apart, if it has.
+pub fn too_many_orientations(pf: &PushFunction) -> Option<PlanOutcome> {
+    let q = pf.classes();
+    (q > MAX_ORIENTATIONS).then(|| PlanOutcome::SearchLimit {
+        states: 0,
+        reason: format!(
+            "search limit reached: {q} stable orientations to tell apart, more than the planners take ({MAX_ORIENTATIONS}); most must be dips of the radius function no fence can feel: give the part a geometric tolerance (`tolerance` in the part file, or --part-tolerance; now {})",
+            crate::out::sig9(pf.tolerance)
+        ),
+    })
 }
 
 /// What a cancelled planner answers.

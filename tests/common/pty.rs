@@ -166,3 +166,22 @@ pub fn rounded_circle(n: usize) -> String {
         v.join(", ")
     )
 }
+
+/// A near-circle of `n` vertices whose radius varies at random by up to 5%
+/// (fixed seed): a few dozen orientations to tell apart and a planner that
+/// searches for seconds before it answers that none of its plans fits.
+pub fn noisy_circle(n: usize) -> String {
+    let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+    let v: Vec<String> = (0..n)
+        .map(|i| {
+            x = x
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let u = (x >> 11) as f64 / (1u64 << 53) as f64;
+            let a = i as f64 * std::f64::consts::TAU / n as f64;
+            let r = 50.0 * (1.0 + 0.05 * u);
+            format!("[{:.6}, {:.6}]", r * a.cos(), r * a.sin())
+        })
+        .collect();
+    format!("name = \"noisy\"\nvertices = [{}]\n", v.join(", "))
+}
