@@ -170,6 +170,7 @@ pub fn rounded_circle(n: usize) -> String {
 /// A near-circle of `n` vertices whose radius varies at random by up to 5%
 /// (fixed seed): a few dozen orientations to tell apart and a planner that
 /// searches for seconds before it answers that none of its plans fits.
+#[allow(dead_code)] // used by the dashboard tests, not by the benches that share this file
 pub fn noisy_circle(n: usize) -> String {
     let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
     let v: Vec<String> = (0..n)
