@@ -497,7 +497,7 @@ fn simulate_reports_and_replays() {
     assert_eq!(v["success_rate"], 1.0);
     assert!(v["failures"].as_object().unwrap().is_empty());
     // At the paper's 20 mm/s the triangle's pushes are not stable for every
-    // pressure distribution (top belt speed 4.15 mm/s): every trial counts
+    // pressure distribution (top belt speed 4.13 mm/s): every trial counts
     // it; with --strict-push every trial fails there; unchecked, nothing is
     // counted.
     let fast = |extra: &[&str]| -> Value {
@@ -536,7 +536,7 @@ fn simulate_reports_and_replays() {
     ))
     .into_owned();
     assert!(
-        text.contains("not guaranteed for every pressure distribution in 50 of 50 trials (top belt speed 4.15 mm/s); run --model physics, or slow the belt to 4.15 mm/s"),
+        text.contains("not guaranteed for every pressure distribution in 50 of 50 trials (top belt speed 4.13 mm/s); run --model physics, or slow the belt to 4.13 mm/s"),
         "{text}"
     );
     let text = String::from_utf8_lossy(&stdout_of(

@@ -908,3 +908,49 @@ proptest::proptest! {
         }
     }
 }
+
+#[test]
+fn the_strict_test_is_never_above_dense_sampling_and_close_to_it() {
+    // Random parts, stops, pushes and machines (fixed and rolling pivots,
+    // short and long fences): the top belt speed (in k = v / omega) of the
+    // shipped strict test against the sampled test on about 3,000 points
+    // (vertices, boundary, grid: the older, independent sampling), which
+    // converges to the true value from above. The strict one must never be
+    // above it and within 5% of it.
+    let mut g = Lcg::new(19);
+    let mut compared = 0;
+    let mut worst: f64 = 1.0;
+    let mut zero = 0;
+    for (part, pf) in random_parts(60, 1900) {
+        let r = part.max_radius();
+        for (k, s) in pf.stable.iter().enumerate() {
+            let stop = if k % 2 == 0 { Stop::Right } else { Stop::Left };
+            let strict = PushConfig::new(&part, &pf, s.edge, stop);
+            let dense = PushConfig::sampled(&part, &pf, s.edge, stop, 3000);
+            let push = (if g.next_f64() < 0.5 { 1.0 } else { -1.0 })
+                * (10.0 + 50.0 * g.next_f64()).to_radians();
+            let rig = Rig {
+                fence: [3.0, 8.0][compared % 2] * r + strict.min_fence(),
+                pivot: if compared % 3 == 0 {
+                    Pivot::Rolling { radius: 0.3 * r }
+                } else {
+                    Pivot::Fixed
+                },
+            };
+            let cap = 1000.0 * r;
+            let a = top_k(&strict, &rig, push, cap);
+            let b = top_k(&dense, &rig, push, cap);
+            assert!(a <= b * (1.0 + 1e-6) + 1e-9, "strict {a} above dense {b}");
+            zero += usize::from(b == 0.0 && a == 0.0);
+            if b > 0.0 && b < cap {
+                worst = worst.min(a / b);
+                assert!(a >= 0.95 * b, "strict {a} more than 5% under dense {b}");
+                compared += 1;
+            }
+        }
+    }
+    eprintln!(
+        "{compared} cases ({zero} unstable at every speed both ways); strict top speed at least {worst:.4} of the dense one"
+    );
+    assert!(compared > 40, "{compared}");
+}

@@ -21,8 +21,15 @@
 //! - [`PushConfig::exact_value`]: for each facet the largest `a_k . sum
 //!   lambda_i w_q(x_i)` over distributions `lambda` on the support points
 //!   with mean `c` — a small linear program ([`lp`](super::lp)). The
-//!   support points sample the part's area (its vertices, its boundary and
-//!   an interior grid), so this is exact for distributions on those points.
+//!   support points are the corners of the part's pieces of a square grid
+//!   ([`sample_cells`]), so this is exact for distributions on those points
+//!   and optimistic for the part.
+//! - [`PushConfig::strict_test`]: the same program on values raised by what
+//!   the part's unsampled area can add ([`PushConfig::strict_values`]: a
+//!   curvature bound per cell, the largest value of any direction next to
+//!   the rotation center), with cells a quarter the size where that decides:
+//!   stable for every distribution on the part. [`PushConfig::stable`] uses
+//!   it.
 //! - [`PushConfig::conservative`]: a sufficient test after Lynch and Mason's
 //!   procedure STABLE, which needs only that the support lies within `r` (the
 //!   largest radius) of `c` and has its mean there. Every facet is "the
@@ -146,7 +153,85 @@ pub struct PushConfig {
     rows: Vec<[f64; 3]>,
     /// Support offsets from the center.
     offsets: Vec<[f64; 2]>,
+    /// The sampling's cells ([`Cell`]): every point of the part lies in
+    /// the convex hull of its cell's support points.
+    pub cells: Vec<Cell>,
+    /// The cells' side.
+    pub cell_size: f64,
+    /// Each cell's support points (indices), cell after cell.
+    members: Vec<u32>,
+    /// Whether [`PushConfig::stable`] uses the strict test (the default)
+    /// or the sampled one alone (for reference computations).
+    pub strict: bool,
+    /// The sampling's requested number of cells.
+    grid: usize,
+    /// Finer samplings ([`REFINE`] times the cells each), made when the
+    /// strict test first needs them.
+    finer: std::sync::Arc<[std::sync::OnceLock<Sampling>; MAX_LEVEL]>,
     id: Id,
+}
+
+/// A sampling of the area ([`sample_cells`]) with its offsets from the
+/// center.
+#[derive(Debug, Clone, PartialEq)]
+struct Sampling {
+    support: Vec<Point2<f64>>,
+    offsets: Vec<[f64; 2]>,
+    cells: Vec<Cell>,
+    members: Vec<u32>,
+    s: f64,
+}
+
+/// A sampling, borrowed.
+#[derive(Clone, Copy)]
+struct Level<'a> {
+    support: &'a [Point2<f64>],
+    offsets: &'a [[f64; 2]],
+    cells: &'a [Cell],
+    members: &'a [u32],
+    s: f64,
+}
+
+/// What one level of the strict test says.
+enum Verdict {
+    Yes,
+    No,
+    /// The samples hold but the slack does not settle it: ask a finer
+    /// sampling.
+    Finer,
+}
+
+/// How many times finer the cells of each refinement are (in number).
+const REFINE: usize = 4;
+
+/// A slack this large (in the facet values' unit-force scale) is worth a
+/// finer sampling even far from the rotation center.
+const LARGE_SLACK: f64 = 5e-3;
+
+/// Refinements the strict test may ask for.
+const MAX_LEVEL: usize = 1;
+
+/// One cell of the support sampling: an axis-aligned square of the grid
+/// that meets the part, whose support points are the corners of the part's
+/// piece in it (the piece lies in their convex hull).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cell {
+    /// Lower-left corner, fence frame.
+    pub min: Point2<f64>,
+    /// Largest distance from the center to a point of the cell.
+    pub r_far: f64,
+    /// Its support points: `members[first..first + len]` of its sampling.
+    first: u32,
+    len: u32,
+}
+
+impl Cell {
+    /// Distance from `q` to the cell (side `s`): 0 inside.
+    pub fn distance(&self, q: Point2<f64>, s: f64) -> f64 {
+        let dx = (self.min.x - q.x).max(q.x - self.min.x - s).max(0.0);
+        let dy = (self.min.y - q.y).max(q.y - self.min.y - s).max(0.0);
+        (dx * dx + dy * dy).sqrt()
+    }
 }
 
 impl PushConfig {
@@ -186,7 +271,7 @@ impl PushConfig {
         let contacts = contacts_of(&hull, tol);
         let stop_x = hull.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max);
         let (rows, facets) = facets_of(&contacts, center, r_max);
-        let support = sample_area(&outline, &holes, grid);
+        let (support, cells, members, cell_size) = sample_cells(&outline, center, grid);
         let offsets = support
             .iter()
             .map(|p| [p.x - center.x, p.y - center.y])
@@ -205,7 +290,72 @@ impl PushConfig {
             r_max,
             rows,
             offsets,
+            cells,
+            cell_size,
+            members,
+            grid,
+            strict: true,
+            finer: std::sync::Arc::new([const { std::sync::OnceLock::new() }; MAX_LEVEL]),
             id: Id::fresh(),
+        }
+    }
+
+    /// A reference configuration for tests and comparisons: the sampled
+    /// test alone ([`PushConfig::exact`], no slack) on the older sampling
+    /// of the area (its vertices, its boundary and an interior grid at the
+    /// spacing of about `grid` points, [`sample_area`]). Dense, it
+    /// converges to the true region from outside.
+    pub fn sampled(
+        part: &Part,
+        pf: &PushFunction,
+        edge: usize,
+        stop: Stop,
+        grid: usize,
+    ) -> PushConfig {
+        let mut cfg = PushConfig::with_grid(part, pf, edge, stop, 4);
+        cfg.support = sample_area(&cfg.outline, &cfg.holes, grid);
+        cfg.offsets = cfg
+            .support
+            .iter()
+            .map(|p| [p.x - cfg.center.x, p.y - cfg.center.y])
+            .collect();
+        cfg.strict = false;
+        cfg.id = Id::fresh();
+        cfg
+    }
+
+    /// Sampling `level`: 0 the configuration's own, then finer ones.
+    fn level(&self, level: usize) -> Level<'_> {
+        if level == 0 {
+            return Level {
+                support: &self.support,
+                offsets: &self.offsets,
+                cells: &self.cells,
+                members: &self.members,
+                s: self.cell_size,
+            };
+        }
+        let smp = self.finer[level - 1].get_or_init(|| {
+            let grid = self.grid * REFINE.pow(level as u32);
+            let (support, cells, members, s) = sample_cells(&self.outline, self.center, grid);
+            let offsets = support
+                .iter()
+                .map(|p| [p.x - self.center.x, p.y - self.center.y])
+                .collect();
+            Sampling {
+                support,
+                offsets,
+                cells,
+                members,
+                s,
+            }
+        });
+        Level {
+            support: &smp.support,
+            offsets: &smp.offsets,
+            cells: &smp.cells,
+            members: &smp.members,
+            s: smp.s,
         }
     }
 
@@ -283,20 +433,126 @@ impl PushConfig {
         self.exact_worst(q, sigma).0
     }
 
-    /// The exact test: `q` (sense `sigma`) is in `V_stable`.
+    /// The sampled test: `q` (sense `sigma`) is in `V_stable` for every
+    /// distribution on the support points. Optimistic: the part holds more
+    /// distributions than its samples ([`PushConfig::strict_test`]).
     pub fn exact(&self, q: Point2<f64>, sigma: f64) -> bool {
-        self.exact_memo(q, sigma)
+        self.exact_memo(q, sigma, false)
     }
 
-    /// [`PushConfig::exact`] remembered per thread: the searches over the
-    /// belt speed, the fence angle and the fence length ask for many of the
-    /// same centers.
-    fn exact_memo(&self, q: Point2<f64>, sigma: f64) -> bool {
-        let key = (self.id.0, q.x.to_bits(), q.y.to_bits(), sigma.to_bits());
+    /// The strict test: `q` is in `V_stable` for every pressure
+    /// distribution on the part. Each facet's sampled maximum plus
+    /// [`PushConfig::slack`], the most the part's unsampled area can add,
+    /// must stay within the tolerance.
+    pub fn strict_test(&self, q: Point2<f64>, sigma: f64) -> bool {
+        self.exact_memo(q, sigma, true)
+    }
+
+    /// The strict test's values for facet `a` at `q`: each support point's
+    /// sampled value `f` raised so that the program on them bounds every
+    /// distribution on the part. Every point `x` of the part lies in its
+    /// cell's hull, `x = sum beta_i v_i` over the cell's points, so a
+    /// distribution `mu` on the part moves to one on the points (weights
+    /// `sum beta_i(x) mu(x)`) with the same mass and mean, a feasible one of
+    /// the program; it is enough that `f(x) <= sum beta_i val(v_i)` on
+    /// every cell. Away from `q` (a cell at distance `d >= s`, its side):
+    /// by Taylor, `f(x) <= sum beta_i f(v_i) + H s^2 / 4` (the points
+    /// within `s / sqrt 2` of the cell's middle), `H` a bound on `f`'s
+    /// second derivative there, `|a_F| (2/sqrt 3) / d^2 + |a_M| (2 / d +
+    /// (2/sqrt 3) r / d^2) / r_max` (`r` the cell's farthest point from the
+    /// center; the unit vector from `q` has second derivative at most
+    /// `2/sqrt 3 / d^2`, first `1 / d`), and never more than twice the
+    /// largest `|f|` there: the cell's points get `f + e`. Near `q`, where
+    /// the wrench's direction turns too fast, `f(x) <= F(x) = |a_F + a_M (x -
+    /// c)^perp / r_max|`, the most any direction gives, convex in `x`, so
+    /// `F(x) <= sum beta_i F(v_i)`: the cell's points get `F`. A point of
+    /// several cells gets the largest.
+    fn strict_values(
+        &self,
+        lv: Level<'_>,
+        terms: &[[f64; 3]],
+        a: &[f64; 3],
+        f: &[f64],
+        out: &mut Vec<f64>,
+    ) {
+        let af = (a[0] * a[0] + a[1] * a[1]).sqrt();
+        let am = a[2].abs();
+        out.clear();
+        out.extend_from_slice(f);
+        for (c, t) in lv.cells.iter().zip(terms) {
+            let pts = &lv.members[c.first as usize..(c.first + c.len) as usize];
+            if t[0] < 0.0 {
+                for &i in pts {
+                    let i = i as usize;
+                    let big = self.near_value(a, lv.support[i]);
+                    out[i] = out[i].max(big);
+                }
+            } else {
+                let osc = 2.0 * (af + am * c.r_far / self.r_max);
+                let e = (af * t[0] + am * t[1]).min(osc);
+                for &i in pts {
+                    let i = i as usize;
+                    out[i] = out[i].max(f[i] + e);
+                }
+            }
+        }
+    }
+
+    /// Per cell, the parts of [`PushConfig::strict_values`]'s slack that do
+    /// not depend on the facet: `s^2 / 4` times the second-derivative
+    /// bound's coefficients of `|a_F|` and `|a_M|`; `-1` for a cell near
+    /// `q` (within a side).
+    fn slack_terms(&self, lv: Level<'_>, q: Point2<f64>, out: &mut Vec<[f64; 3]>) {
+        const D2U: f64 = 1.2; // >= 2 / sqrt(3)
+        let s = lv.s;
+        let quarter = s * s / 4.0;
+        out.clear();
+        out.extend(lv.cells.iter().map(|c| {
+            let d = c.distance(q, s);
+            if d < s {
+                [-1.0, 0.0, 0.0]
+            } else {
+                let d2 = d * d;
+                [
+                    quarter * D2U / d2,
+                    quarter * (2.0 / d + D2U * c.r_far / d2) / self.r_max,
+                    0.0,
+                ]
+            }
+        }));
+    }
+
+    /// The most any direction of the friction at `x` gives facet `a`:
+    /// `|a_F + a_M (x - c)^perp / r_max|` ([`PushConfig::strict_values`]).
+    fn near_value(&self, a: &[f64; 3], x: Point2<f64>) -> f64 {
+        let r = x - self.center;
+        let gx = a[0] - a[2] * r.y / self.r_max;
+        let gy = a[1] + a[2] * r.x / self.r_max;
+        (gx * gx + gy * gy).sqrt()
+    }
+
+    /// [`PushConfig::exact`] or, with `strict`, [`PushConfig::strict_test`],
+    /// remembered per thread: the searches over the belt speed, the fence
+    /// angle and the fence length ask for many of the same centers.
+    fn exact_memo(&self, q: Point2<f64>, sigma: f64, strict: bool) -> bool {
+        let key = (
+            self.id.0 * 2 + u64::from(strict),
+            q.x.to_bits(),
+            q.y.to_bits(),
+            sigma.to_bits(),
+        );
         if let Some(v) = MEMO.with_borrow(|m| m.get(&key).copied()) {
             return v;
         }
-        let v = self.exact_uncached(q, sigma);
+        let mut level = 0;
+        let v = loop {
+            match self.exact_uncached(q, sigma, strict, level) {
+                Verdict::Yes => break true,
+                Verdict::No => break false,
+                Verdict::Finer if level < MAX_LEVEL => level += 1,
+                Verdict::Finer => break false,
+            }
+        };
         MEMO.with_borrow_mut(|m| {
             if m.len() >= MEMO_SIZE {
                 m.clear();
@@ -306,7 +562,8 @@ impl PushConfig {
         v
     }
 
-    fn exact_uncached(&self, q: Point2<f64>, sigma: f64) -> bool {
+    fn exact_uncached(&self, q: Point2<f64>, sigma: f64, strict: bool, level: usize) -> Verdict {
+        let lv = self.level(level);
         thread_local! {
             // The wrenches and one facet's values, reused: the test runs
             // thousands of times per analysis. And each facet's last optimal
@@ -314,16 +571,23 @@ impl PushConfig {
             // searches test one center after another a hair apart, and a
             // warm start needs few pivots (a stale basis is checked and
             // dropped by the solver).
-            static SCRATCH: std::cell::RefCell<(Vec<[f64; 3]>, Vec<f64>)> =
-                const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
-            static WARM: std::cell::RefCell<(usize, Vec<Option<[usize; 3]>>)> =
-                const { std::cell::RefCell::new((0, Vec::new())) };
+            #[allow(clippy::type_complexity)]
+            static SCRATCH: std::cell::RefCell<(Vec<[f64; 3]>, Vec<f64>, Vec<f64>, Vec<[f64; 3]>, Vec<f64>)> =
+                const { std::cell::RefCell::new((Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new())) };
+            static WARM: std::cell::RefCell<rustc_hash::FxHashMap<u64, Vec<Option<[usize; 3]>>>> =
+                std::cell::RefCell::new(rustc_hash::FxHashMap::default());
         }
-        let me = self as *const PushConfig as usize;
-        SCRATCH.with_borrow_mut(|(ws, f)| {
-            WARM.with_borrow_mut(|(owner, warm)| {
-                if *owner != me || warm.len() != self.rows.len() {
-                    *owner = me;
+        // Per configuration and level (a few at a time: the group searches
+        // go round the cases of a stage; the strict test visits the finer
+        // levels and comes back).
+        let me = self.id.0 * 4 + level as u64;
+        SCRATCH.with_borrow_mut(|(ws, f, vals, terms, sampled)| {
+            WARM.with_borrow_mut(|bases| {
+                if !bases.contains_key(&me) && bases.len() >= 64 {
+                    bases.clear();
+                }
+                let warm = bases.entry(me).or_default();
+                if warm.len() != self.rows.len() {
                     warm.clear();
                     warm.resize(self.rows.len(), None);
                 }
@@ -333,20 +597,24 @@ impl PushConfig {
                 // over the tolerance for the weights' rounding.)
                 for (a, start) in self.rows.iter().zip(warm.iter()) {
                     let Some(b) = *start else { continue };
-                    let Some(x) = basis_weights(&self.offsets, b) else {
+                    let Some(x) = basis_weights(lv.offsets, b) else {
                         continue;
                     };
                     let v: f64 = (0..3)
-                        .map(|j| x[j] * dot3(a, &self.unit_wrench(self.support[b[j]], q, sigma)))
+                        .map(|j| x[j] * dot3(a, &self.unit_wrench(lv.support[b[j]], q, sigma)))
                         .sum();
                     if v > 2.0 * STABLE_TOL {
-                        return false;
+                        return Verdict::No;
                     }
                 }
                 ws.clear();
-                ws.extend(self.support.iter().map(|&x| self.unit_wrench(x, q, sigma)));
+                ws.extend(lv.support.iter().map(|&x| self.unit_wrench(x, q, sigma)));
                 f.clear();
                 f.resize(ws.len(), 0.0);
+                // First the samples, every facet (a center they fail is not
+                // stable, and most failures are found here cheaply); each
+                // facet's sampled maximum is kept for the strict pass.
+                sampled.clear();
                 for (a, start) in self.rows.iter().zip(warm.iter_mut()) {
                     // A facet whose every support value is <= 0 needs no
                     // program.
@@ -355,15 +623,70 @@ impl PushConfig {
                         *fi = dot3(a, w);
                         top = top.max(*fi);
                     }
-                    if top <= STABLE_TOL {
+                    let m = if top <= STABLE_TOL {
+                        top
+                    } else {
+                        match max_centered_mean_warm(f, lv.offsets, start) {
+                            Some(m) => m.value,
+                            None => return Verdict::No,
+                        }
+                    };
+                    if m > STABLE_TOL {
+                        return Verdict::No;
+                    }
+                    sampled.push(m);
+                }
+                if !strict {
+                    return Verdict::Yes;
+                }
+                // Strict: the program on the raised values bounds every
+                // distribution on the part.
+                self.slack_terms(lv, q, terms);
+                let near = terms.iter().any(|t| t[0] < 0.0);
+                for (k, (a, start)) in self.rows.iter().zip(warm.iter_mut()).enumerate() {
+                    // Far from every cell, the raised values are at most the
+                    // sampled ones plus the largest slack: a maximum well
+                    // inside settles the facet without a second program.
+                    let (af, am) = ((a[0] * a[0] + a[1] * a[1]).sqrt(), a[2].abs());
+                    if !near {
+                        let emax = terms
+                            .iter()
+                            .zip(lv.cells)
+                            .map(|(t, c)| {
+                                (af * t[0] + am * t[1]).min(2.0 * (af + am * c.r_far / self.r_max))
+                            })
+                            .fold(0.0, f64::max);
+                        if sampled[k] + emax <= STABLE_TOL {
+                            continue;
+                        }
+                    }
+                    for (fi, w) in f.iter_mut().zip(ws.iter()) {
+                        *fi = dot3(a, w);
+                    }
+                    self.strict_values(lv, terms, a, f, vals);
+                    let vtop = vals.iter().fold(f64::NEG_INFINITY, |m, &x| m.max(x));
+                    if vtop <= STABLE_TOL {
                         continue;
                     }
-                    match max_centered_mean_warm(f, &self.offsets, start) {
-                        Some(m) if m.value <= STABLE_TOL => {}
-                        _ => return false,
+                    let bound = match max_centered_mean_warm(vals, lv.offsets, start) {
+                        Some(m) => m.value,
+                        None => return Verdict::No,
+                    };
+                    if bound <= STABLE_TOL {
+                        continue;
                     }
+                    // Not proven, though the samples hold: cells a quarter
+                    // the size (a slack a quarter as large) may prove it.
+                    // Worth it where the rotation center is among the cells
+                    // (the slack is large there); elsewhere it costs a few
+                    // tenths of a percent of the speeds, and the searches'
+                    // bisections would otherwise refine every step.
+                    let m = sampled[k];
+                    let hope = (near || bound - m > LARGE_SLACK)
+                        && m + (bound - m) / REFINE as f64 <= STABLE_TOL;
+                    return if hope { Verdict::Finer } else { Verdict::No };
                 }
-                true
+                Verdict::Yes
             })
         })
     }
@@ -411,7 +734,12 @@ impl PushConfig {
     /// `V_stable` membership as fast as it comes: the conservative test,
     /// then the exact one.
     pub fn stable(&self, q: Point2<f64>, sigma: f64) -> bool {
-        self.conservative(q, sigma) || self.exact(q, sigma)
+        self.conservative(q, sigma)
+            || if self.strict {
+                self.strict_test(q, sigma)
+            } else {
+                self.exact(q, sigma)
+            }
     }
 }
 
@@ -523,6 +851,136 @@ fn facets_of(contacts: &[Contact], c: Point2<f64>, scale: f64) -> (Vec<[f64; 3]>
         })
         .collect();
     (rows, facets)
+}
+
+/// The strict test's support sampling: a square grid of about `grid`
+/// cells over the part's area, and for each cell that meets the outline
+/// the corners of the outline clipped to it (Sutherland-Hodgman: the cell
+/// is convex, so the clipped polygon's hull holds the part's piece of the
+/// cell). Interior cells give their four corners, shared with their
+/// neighbours. The points, the cells and their side.
+pub fn sample_cells(
+    outline: &[Point2<f64>],
+    center: Point2<f64>,
+    grid: usize,
+) -> (Vec<Point2<f64>>, Vec<Cell>, Vec<u32>, f64) {
+    let n = outline.len();
+    let area = (0..n)
+        .map(|i| {
+            let (a, b) = (outline[i], outline[(i + 1) % n]);
+            a.x * b.y - b.x * a.y
+        })
+        .sum::<f64>()
+        .abs()
+        / 2.0;
+    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+    for p in outline {
+        x0 = x0.min(p.x);
+        y0 = y0.min(p.y);
+        x1 = x1.max(p.x);
+        y1 = y1.max(p.y);
+    }
+    // About 4 times `grid` cells over the box at most (a sliver at an angle
+    // has a box far larger than its area: fewer cells meet it, and the
+    // slack is larger, never wrong), and as many along its longer side.
+    let most = 4.0 * grid.max(1) as f64;
+    let s = (area / grid.max(1) as f64)
+        .sqrt()
+        .max(((x1 - x0) * (y1 - y0) / most).sqrt())
+        .max((x1 - x0).max(y1 - y0) / most)
+        .max(1e-9 * (x1 - x0).max(y1 - y0));
+    let nx = (((x1 - x0) / s).ceil() as usize).max(1);
+    let ny = (((y1 - y0) / s).ceil() as usize).max(1);
+    let mut index: rustc_hash::FxHashMap<(u64, u64), usize> = rustc_hash::FxHashMap::default();
+    let mut pts: Vec<Point2<f64>> = Vec::new();
+    let mut cells = Vec::new();
+    let mut members: Vec<u32> = Vec::new();
+    let mut poly: Vec<Point2<f64>> = Vec::with_capacity(n + 8);
+    let mut tmp: Vec<Point2<f64>> = Vec::with_capacity(n + 8);
+    // Each row's edges, so a cell clips only the edges that cross its row.
+    for j in 0..ny {
+        let (ya, yb) = (y0 + s * j as f64, y0 + s * (j + 1) as f64);
+        for i in 0..nx {
+            let (xa, xb) = (x0 + s * i as f64, x0 + s * (i + 1) as f64);
+            poly.clear();
+            poly.extend_from_slice(outline);
+            // Keep x >= xa, x <= xb, y >= ya, y <= yb in turn.
+            for (axis, bound, keep_above) in
+                [(0, xa, true), (0, xb, false), (1, ya, true), (1, yb, false)]
+            {
+                clip_half(&poly, axis, bound, keep_above, &mut tmp);
+                std::mem::swap(&mut poly, &mut tmp);
+                if poly.is_empty() {
+                    break;
+                }
+            }
+            if poly.len() < 3 {
+                continue;
+            }
+            let corners = [
+                Point2::new(xa, ya),
+                Point2::new(xb, ya),
+                Point2::new(xa, yb),
+                Point2::new(xb, yb),
+            ];
+            let r_far = corners
+                .iter()
+                .map(|p| (p - center).norm())
+                .fold(0.0, f64::max);
+            let first = members.len() as u32;
+            for &p in &poly {
+                // Points on the cell's lines are the same point for both
+                // neighbours (the clipping puts the bound exactly).
+                let key = (p.x.to_bits(), p.y.to_bits());
+                let k = *index.entry(key).or_insert_with(|| {
+                    pts.push(p);
+                    pts.len() - 1
+                });
+                members.push(k as u32);
+            }
+            cells.push(Cell {
+                min: Point2::new(xa, ya),
+                r_far,
+                first,
+                len: members.len() as u32 - first,
+            });
+        }
+    }
+    (pts, cells, members, s)
+}
+
+/// One Sutherland-Hodgman step: the part of `poly` with coordinate `axis`
+/// at least (`keep_above`) or at most `bound`, into `out`. Points on the
+/// line get the bound exactly.
+fn clip_half(
+    poly: &[Point2<f64>],
+    axis: usize,
+    bound: f64,
+    keep_above: bool,
+    out: &mut Vec<Point2<f64>>,
+) {
+    out.clear();
+    let n = poly.len();
+    let inside = |p: &Point2<f64>| {
+        if keep_above {
+            p[axis] >= bound
+        } else {
+            p[axis] <= bound
+        }
+    };
+    for k in 0..n {
+        let (a, b) = (poly[k], poly[(k + 1) % n]);
+        let (ia, ib) = (inside(&a), inside(&b));
+        if ia {
+            out.push(a);
+        }
+        if ia != ib {
+            let t = (bound - a[axis]) / (b[axis] - a[axis]);
+            let mut p = a + (b - a) * t;
+            p[axis] = bound;
+            out.push(p);
+        }
+    }
 }
 
 /// Sample points of a polygon with holes: its vertices, its boundary at the

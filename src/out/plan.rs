@@ -328,7 +328,10 @@ pub fn stability_warnings(
                 Some(v) if v > 0.0 => format!("stable below {}", sp(v)),
                 None if least > 0.0 => format!("stable at any speed from {}", sp(least)),
                 None => "stable at other speeds".to_string(),
-                _ => "not stable at any belt speed on this fence".to_string(),
+                _ => c
+                    .why_unstable
+                    .clone()
+                    .unwrap_or_else(|| "not stable at any belt speed on this fence".to_string()),
             };
             Some(if at <= 0.0 {
                 format!(

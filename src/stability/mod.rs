@@ -123,6 +123,34 @@ pub struct CaseReport {
     /// That band in `k = v / |omega|` (`None`: no stable speed).
     #[serde(skip)]
     pub band_k: Option<[f64; 2]>,
+    /// When no belt speed makes the push stable: why, in words, and the
+    /// fence that would hold it with the belt stopped.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub why_unstable: Option<String>,
+}
+
+/// Why no belt speed makes a push stable on fence `rig`: it fails with the
+/// belt stopped, when the fence turns the part about its own instantaneous
+/// center (the joint, or the pivot circle's touching point) and the
+/// contacts cannot hold the part for every pressure distribution; `fence`
+/// is the shortest fence on which they can (`None` up to the cap).
+pub fn why_unstable(cfg: &PushConfig, rig: &Rig, fence: Option<f64>, units: &str) -> String {
+    if rig.fence < cfg.min_fence() {
+        return format!(
+            "the fence ({:.1} {units}) is shorter than the resting edge needs ({:.1} {units})",
+            rig.fence,
+            cfg.min_fence()
+        );
+    }
+    match fence {
+        Some(l) => format!(
+            "the fence cannot hold the part even with the belt stopped: lengthen the fence to {:.1} {units}",
+            (l * 10.0).ceil() / 10.0
+        ),
+        None => format!(
+            "the fence cannot hold the part even with the belt stopped, on any fence up to {CAP_RADII} part radii"
+        ),
+    }
 }
 
 /// One push of a plan.
@@ -292,6 +320,10 @@ pub fn analyze_with(
         // The part must fit on the fence: its width along it.
         let width = cfg.stop_x - cfg.hull.iter().map(|p| p.x).fold(f64::MAX, f64::min);
         let fence = shortest_fence(cfg, m.pivot, st.push, k_machine, width, CAP_RADII * r);
+        let why = band_k.is_none().then(|| {
+            let stopped = shortest_fence(cfg, m.pivot, st.push, 0.0, width, CAP_RADII * r);
+            why_unstable(cfg, &rig, stopped, &part.units)
+        });
         let report = CaseReport {
             orientation_deg: crate::angle::out_deg(pf.stable[j].angle),
             stable: j,
@@ -299,6 +331,7 @@ pub fn analyze_with(
             top_belt_speed: top,
             least_belt_speed: least,
             band_k,
+            why_unstable: why,
         };
         (report, fence, case)
     };
