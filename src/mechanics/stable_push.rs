@@ -272,10 +272,7 @@ impl PushConfig {
         let stop_x = hull.iter().map(|p| p.x).fold(f64::NEG_INFINITY, f64::max);
         let (rows, facets) = facets_of(&contacts, center, r_max);
         let (support, cells, members, cell_size) = sample_cells(&outline, center, grid);
-        let offsets = support
-            .iter()
-            .map(|p| [p.x - center.x, p.y - center.y])
-            .collect();
+        let offsets = offsets_of(&support, center);
         PushConfig {
             edge,
             stop,
@@ -314,11 +311,7 @@ impl PushConfig {
     ) -> PushConfig {
         let mut cfg = PushConfig::with_grid(part, pf, edge, stop, 4);
         cfg.support = sample_area(&cfg.outline, &cfg.holes, grid);
-        cfg.offsets = cfg
-            .support
-            .iter()
-            .map(|p| [p.x - cfg.center.x, p.y - cfg.center.y])
-            .collect();
+        cfg.offsets = offsets_of(&cfg.support, cfg.center);
         cfg.strict = false;
         cfg.id = Id::fresh();
         cfg
@@ -338,10 +331,7 @@ impl PushConfig {
         let smp = self.finer[level - 1].get_or_init(|| {
             let grid = self.grid * REFINE.pow(level as u32);
             let (support, cells, members, s) = sample_cells(&self.outline, self.center, grid);
-            let offsets = support
-                .iter()
-                .map(|p| [p.x - self.center.x, p.y - self.center.y])
-                .collect();
+            let offsets = offsets_of(&support, self.center);
             Sampling {
                 support,
                 offsets,
@@ -947,6 +937,11 @@ pub fn sample_cells(
         }
     }
     (pts, cells, members, s)
+}
+
+/// Support points as offsets from the center, for the programs.
+fn offsets_of(points: &[Point2<f64>], c: Point2<f64>) -> Vec<[f64; 2]> {
+    points.iter().map(|p| [p.x - c.x, p.y - c.y]).collect()
 }
 
 /// One Sutherland-Hodgman step: the part of `poly` with coordinate `axis`

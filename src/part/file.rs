@@ -36,12 +36,12 @@ struct PartFile {
     holes: Option<Spanned<Vec<Spanned<Vec<SpannedPoint>>>>>,
 }
 
-/// The command line's `--tolerance`, for every part file this process
+/// The command line's `--part-tolerance`, for every part file this process
 /// reads (set once, before the first).
 static TOLERANCE: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
 
 /// Make `tol` the geometric tolerance of every part file read from now on
-/// (the command line's `--tolerance`); only the first call counts.
+/// (the command line's `--part-tolerance`); only the first call counts.
 pub fn override_tolerance(tol: f64) {
     let _ = TOLERANCE.set(tol);
 }
