@@ -311,6 +311,9 @@ impl PushConfig {
     ) -> PushConfig {
         let mut cfg = PushConfig::with_grid(part, pf, edge, stop, 4);
         cfg.support = sample_area(&cfg.outline, &cfg.holes, grid);
+        // (No cells: it has no strict test.)
+        cfg.cells.clear();
+        cfg.members.clear();
         cfg.offsets = offsets_of(&cfg.support, cfg.center);
         cfg.strict = false;
         cfg.id = Id::fresh();
@@ -599,13 +602,17 @@ impl PushConfig {
                 }
                 ws.clear();
                 ws.extend(lv.support.iter().map(|&x| self.unit_wrench(x, q, sigma)));
+                // Every facet's values, facet after facet.
+                let n = ws.len();
                 f.clear();
-                f.resize(ws.len(), 0.0);
+                f.resize(n * self.rows.len(), 0.0);
                 // First the samples, every facet (a center they fail is not
                 // stable, and most failures are found here cheaply); each
-                // facet's sampled maximum is kept for the strict pass.
+                // facet's values and sampled maximum are kept for the strict
+                // pass.
                 sampled.clear();
-                for (a, start) in self.rows.iter().zip(warm.iter_mut()) {
+                for (k, (a, start)) in self.rows.iter().zip(warm.iter_mut()).enumerate() {
+                    let f = &mut f[k * n..(k + 1) * n];
                     // A facet whose every support value is <= 0 needs no
                     // program.
                     let mut top = f64::NEG_INFINITY;
@@ -650,10 +657,7 @@ impl PushConfig {
                             continue;
                         }
                     }
-                    for (fi, w) in f.iter_mut().zip(ws.iter()) {
-                        *fi = dot3(a, w);
-                    }
-                    self.strict_values(lv, terms, a, f, vals);
+                    self.strict_values(lv, terms, a, &f[k * n..(k + 1) * n], vals);
                     let vtop = vals.iter().fold(f64::NEG_INFINITY, |m, &x| m.max(x));
                     if vtop <= STABLE_TOL {
                         continue;
@@ -887,7 +891,6 @@ pub fn sample_cells(
     let mut members: Vec<u32> = Vec::new();
     let mut poly: Vec<Point2<f64>> = Vec::with_capacity(n + 8);
     let mut tmp: Vec<Point2<f64>> = Vec::with_capacity(n + 8);
-    // Each row's edges, so a cell clips only the edges that cross its row.
     for j in 0..ny {
         let (ya, yb) = (y0 + s * j as f64, y0 + s * (j + 1) as f64);
         for i in 0..nx {
