@@ -39,9 +39,10 @@ fn survives_kills(args: impl Fn(&Path) -> Vec<String>, kills: u32) {
         "{}",
         String::from_utf8_lossy(&st.stderr)
     );
-    let whole = t0.elapsed();
+    let first = t0.elapsed();
     let want = files_in(&reference);
     assert!(!want.is_empty());
+    let t1 = Instant::now();
     assert!(
         Command::new(bin)
             .args(args(&target))
@@ -49,6 +50,9 @@ fn survives_kills(args: impl Fn(&Path) -> Vec<String>, kills: u32) {
             .unwrap()
             .success()
     );
+    // The quicker of the two whole runs (the first one pays for cold
+    // caches, which would put most kills after the end).
+    let whole = first.min(t1.elapsed());
     let mut killed = 0;
     for k in 0..kills {
         let at = whole.mul_f64(1.2 * f64::from(k) / f64::from(kills));
