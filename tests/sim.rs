@@ -475,6 +475,7 @@ fn a_trial_with_a_moved_center_is_checked_on_its_own_part() {
             .map(|s| PushStage {
                 stop: s.tilt.0.stop(),
                 push: s.push,
+                tilt: s.tilt.0.fence_angle(s.tilt.1),
                 possible: (0..tpf.stable.len()).collect(),
             })
             .collect();
@@ -557,4 +558,55 @@ fn a_moved_center_runs_on_the_same_fence() {
             "seed {seed}"
         );
     }
+}
+
+#[test]
+fn a_run_fails_where_the_analysis_says_the_tilt_return_does() {
+    // The octagon on a 200 mm fence with a 90°/s tilt: the analysis says
+    // some returns from the tilts leave V_stable (stable_push::analyze);
+    // the kinematic runs fail there, in the tilt step, at the angle the
+    // analysis gives, and nowhere else in that stage before the push.
+    use onejoc::stability::analyze;
+    let part = load_part(Path::new("parts/octagon.toml")).unwrap();
+    let pf = PushFunction::from_part(&part).unwrap();
+    let m = Machine {
+        fence_length: 200.0,
+        tilt_speed_deg: 90.0,
+        ..Default::default()
+    };
+    let PlanOutcome::Plan(p) = plan(&pf, &PlanOptions::default()) else {
+        panic!()
+    };
+    let mut prog = Program::of_plan(&part, &pf, &p, &m);
+    let a = analyze(&part, &pf, &prog.push_stages(), &m);
+    let bad: Vec<(f64, f64)> = a.stages[0]
+        .cases
+        .iter()
+        .filter_map(|c| Some((c.orientation_deg, c.return_leaves_at_deg?)))
+        .collect();
+    assert!(!bad.is_empty());
+    prog.check_pushes(&part, &pf, &m, true);
+    let (lo, hi) = onejoc::sim::start_range(&part, &m);
+    let mut failed_in_return = 0;
+    for i in 0..120 {
+        let start = Start {
+            x: 0.5 * (lo + hi),
+            theta: std::f64::consts::TAU * (i as f64 + 0.5) / 120.0,
+        };
+        let r = run(&part, &pf, &prog, &m, start, &Perturbation::default(), true);
+        if r.failed_step != Some(1) {
+            continue;
+        }
+        // Stage 1's tilt: only the orientations the analysis names.
+        assert_eq!(r.failure, Some(onejoc::sim::Failure::UnstablePush));
+        let what = &r.anomaly.as_ref().unwrap().what;
+        assert!(what.contains("return from the tilt"), "{what}");
+        assert!(
+            bad.iter()
+                .any(|(_, at)| what.contains(&format!("{at:.2}°"))),
+            "{what} vs {bad:?}"
+        );
+        failed_in_return += 1;
+    }
+    assert!(failed_in_return > 0);
 }

@@ -663,19 +663,22 @@ fn on_a_short_fence_the_stable_belt_speeds_start_above_zero() {
     let omega = m.push_speed_deg.to_radians();
     let k_m = m.belt_speed / omega;
     let cap = 1e3 * part.max_radius();
-    let stable_at = |c: &PushCase, k: f64| exit_angle(&c.cfg, &rig, c.push, k).is_none();
+    // The push and the tilt's return.
+    let stable_at = |cs: &[PushCase], k: f64| cs.iter().all(|c| c.exit(&rig, k).is_none());
+    let ratio = onejoc::stability::return_ratio(&m);
     let mut some_lifted = false;
     for (st, rep) in stages.iter().zip(&a.stages) {
         for (&j, c) in st.possible.iter().zip(&rep.cases) {
-            let case = PushCase::new(
+            let case = onejoc::stability::motions(
                 PushConfig::new(&part, &pf, pf.stable[j].edge, st.stop),
-                st.push,
+                st,
+                ratio,
             );
             // The report is the band the search finds.
-            let b = stable_band(std::slice::from_ref(&case), &rig, k_m, None, cap);
+            let b = stable_band(&case, &rig, k_m, None, cap);
             assert_eq!(c.band_k, b);
             // Stable at the machine's speed: its band holds it.
-            if c.leaves_at_deg.is_none() {
+            if c.leaves_at_deg.is_none() && c.return_leaves_at_deg.is_none() {
                 let [lo, hi] = b.unwrap();
                 assert!(lo <= k_m && k_m <= hi);
             }
@@ -953,4 +956,132 @@ fn the_strict_test_is_never_above_dense_sampling_and_close_to_it() {
         "{compared} cases ({zero} unstable at every speed both ways); strict top speed at least {worst:.4} of the dense one"
     );
     assert!(compared > 40, "{compared}");
+}
+
+/// The fixed pivot's rotation center, by hand (DOMAIN.md): the joint moved
+/// `v / omega` against the world's x, in the configuration's frame (the
+/// joint `L/2 - stop_x` left of the part's center, `x'` toward the right
+/// stop) at fence angle `theta`, for a CCW turn.
+fn center_by_hand(cfg: &PushConfig, fence: f64, theta: f64, k: f64) -> Point2<f64> {
+    Point2::new(
+        -(fence / 2.0 - cfg.stop_x) - k * theta.cos(),
+        k * theta.sin(),
+    )
+}
+
+#[test]
+fn a_fast_tilt_return_can_leave_no_belt_speed_the_push_allows() {
+    use onejoc::stability::{Motion, PushStage, analyze};
+    // The octagon on a short fence (200 mm): with the belt stopped its
+    // part at 153.4° turns about a joint that cannot hold it, so the push
+    // needs some belt speed, and so does the fence's return from the tilt,
+    // which at 90°/s needs v / omega_tilt as large, a belt three times as
+    // fast: more than the push allows.
+    let (part, pf) = load("octagon");
+    let m = onejoc::machine::Machine {
+        fence_length: 200.0,
+        tilt_speed_deg: 90.0,
+        ..Default::default()
+    };
+    let onejoc::plan::PlanOutcome::Plan(p) = onejoc::plan::plan_auto(&pf, &Default::default())
+    else {
+        panic!()
+    };
+    let mut st = PushStage::of_plan(&pf, &p).remove(0);
+    let j = pf
+        .stable
+        .iter()
+        .position(|s| common::cdist(s.angle.to_degrees(), 153.434948823) < 1e-6)
+        .unwrap();
+    st.possible = vec![j];
+    assert_eq!(st.stop, Stop::Right);
+    assert!(st.push > 0.0 && st.tilt < 0.0);
+    // By hand: scan the belt speed over both motions' angles.
+    let cfg = PushConfig::new(&part, &pf, pf.stable[j].edge, st.stop);
+    let held = |from: f64, to: f64, k: f64| {
+        (0..=60).all(|i| {
+            let th = from + (to - from) * i as f64 / 60.0;
+            cfg.stable(center_by_hand(&cfg, 200.0, th, k), 1.0)
+        })
+    };
+    let (wp, wt) = (30f64.to_radians(), 90f64.to_radians());
+    let speeds: Vec<f64> = (1..=400).map(|i| 0.5 * i as f64).collect();
+    let push_ok: Vec<bool> = speeds.iter().map(|&v| held(0.0, st.push, v / wp)).collect();
+    let return_ok: Vec<bool> = speeds.iter().map(|&v| held(st.tilt, 0.0, v / wt)).collect();
+    assert!(push_ok.iter().any(|&b| b), "the push alone has speeds");
+    assert!(return_ok.iter().any(|&b| b), "the return alone has speeds");
+    assert!(
+        push_ok.iter().zip(&return_ok).all(|(&p, &r)| !(p && r)),
+        "no speed holds both"
+    );
+    let a = analyze(&part, &pf, std::slice::from_ref(&st), &m);
+    let s = &a.stages[0];
+    assert_eq!(s.top_belt_speed, Some(0.0));
+    assert_eq!(s.limited_by, Some(Motion::TiltReturn));
+    assert!(s.push_stable && !s.return_stable && !s.stable);
+    let c = &s.cases[0];
+    assert_eq!(c.leaves_at_deg, None);
+    assert!(c.return_leaves_at_deg.is_some());
+    let why = c.why_unstable.as_deref().unwrap();
+    assert!(
+        why.contains("the tilt's return (at 90°/s) only from"),
+        "{why}"
+    );
+    assert_eq!(a.limited_by.map(|b| b.motion), Some(Motion::TiltReturn));
+    // At the tilt speed of the paper the return is slow enough: the band
+    // is the push's, cut below where the return needs the belt.
+    let slow = onejoc::machine::Machine {
+        tilt_speed_deg: 6.0,
+        ..m.clone()
+    };
+    let a = analyze(&part, &pf, std::slice::from_ref(&st), &slow);
+    let (lo, hi) = (a.least_belt_speed, a.top_belt_speed.unwrap());
+    let wt = 6f64.to_radians();
+    for &v in &speeds {
+        let both = held(0.0, st.push, v / wp) && held(st.tilt, 0.0, v / wt);
+        // The hand scan's angles are finer than the analysis's, so allow
+        // a grid step at the ends.
+        if v > lo + 0.5 && v < hi - 0.5 {
+            assert!(both, "{v} in [{lo}, {hi}]");
+        }
+        if v < lo - 0.5 || v > hi + 0.5 {
+            assert!(!both, "{v} outside [{lo}, {hi}]");
+        }
+    }
+}
+
+#[test]
+fn at_high_belt_speeds_the_tilt_return_is_the_tilt_hold() {
+    use onejoc::mechanics::tilt::tilt_limit;
+    use onejoc::stability::PushCase;
+    // With the belt far faster than the fence turns, the part barely turns
+    // relative to the belt: the return is the tilt's hold at each angle it
+    // passes, which DOMAIN.md's tilt limit decides (frictionless contacts,
+    // the center of friction). Below the limit the return holds; well past
+    // it, it does not.
+    let mut checked = 0;
+    for (part, pf) in random_parts(30, 77) {
+        let rig = Rig {
+            fence: 8.0 * part.max_radius(),
+            pivot: Pivot::Fixed,
+        };
+        let k = 1e5 * part.max_radius();
+        for s in &pf.stable {
+            for stop in [Stop::Left, Stop::Right] {
+                let lim = tilt_limit(&pf, s.edge, stop);
+                let sign = if stop == Stop::Right { -1.0 } else { 1.0 };
+                let cfg = PushConfig::new(&part, &pf, s.edge, stop);
+                let under = PushCase::tilt_return(cfg.clone(), sign * 0.97 * lim.min(1.4), 1.0);
+                assert_eq!(under.exit(&rig, k), None, "{} {stop:?}", s.angle);
+                if lim < 1.2 {
+                    let over = PushCase::tilt_return(cfg, sign * (lim + 0.15), 1.0);
+                    let at = over.exit(&rig, k).expect("past the limit");
+                    // It leaves where the hold would fail: past the limit.
+                    assert!(at.abs() > lim - 0.02, "{at} vs {lim}");
+                    checked += 1;
+                }
+            }
+        }
+    }
+    assert!(checked > 20, "{checked}");
 }

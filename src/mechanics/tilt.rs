@@ -38,6 +38,14 @@ impl TiltDir {
         }
     }
 
+    /// The fence's signed angle (CCW positive) tilted by `phi` this way.
+    pub fn fence_angle(self, phi: f64) -> f64 {
+        match self {
+            TiltDir::Cw => -phi,
+            TiltDir::Ccw => phi,
+        }
+    }
+
     /// `"cw"` or `"ccw"`.
     pub fn as_str(self) -> &'static str {
         match self {

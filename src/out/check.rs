@@ -80,7 +80,7 @@ pub fn check_text(
         let top = speed_band(st.least_belt_speed, st.top_belt_speed, units);
         s.push_str(&if bad.is_empty() {
             format!(
-                "stable pushes: every push is stable at {} {units}/s (top belt speed {top})\n",
+                "stable pushes: every push and tilt return is stable at {} {units}/s (top belt speed {top})\n",
                 st.belt_speed
             )
         } else {

@@ -295,8 +295,10 @@ pub fn rounded(mut st: crate::stability::PlanStability) -> crate::stability::Pla
     for s in &mut st.stages {
         s.top_belt_speed = v(s.top_belt_speed);
         s.least_belt_speed = sig9(s.least_belt_speed);
+        s.tilt_deg = r9(s.tilt_deg);
         for c in &mut s.cases {
             c.leaves_at_deg = r(c.leaves_at_deg);
+            c.return_leaves_at_deg = r(c.return_leaves_at_deg);
             c.top_belt_speed = v(c.top_belt_speed);
             c.least_belt_speed = sig9(c.least_belt_speed);
         }
@@ -345,6 +347,18 @@ pub fn stability_warnings(
                 )
             })
         })
+        .chain(s.cases.iter().filter_map(|c| {
+            let at = c.return_leaves_at_deg?;
+            Some(format!(
+                "from {:.3}° the fence's return from the {:.1}° tilt leaves V_stable at {at:.1}° at {} {units}/s{}",
+                c.orientation_deg,
+                s.tilt_deg,
+                st.belt_speed,
+                c.why_unstable
+                    .as_ref()
+                    .map_or(String::new(), |w| format!(" ({w})"))
+            ))
+        }))
         .collect()
 }
 
@@ -498,12 +512,13 @@ pub fn plan_text(p: &PlanOut) -> String {
         let _ = writeln!(s);
         let _ = writeln!(
             s,
-            "stable pushes at belt {} {u}/s, pushes {}°/s, fence {:.1} {u}: {}",
+            "stable pushes at belt {} {u}/s, pushes {}°/s, tilt returns {}°/s, fence {:.1} {u}: {}",
             st.belt_speed,
             st.push_speed_deg,
+            st.tilt_speed_deg,
             st.fence_length,
             if st.stable {
-                "every push is stable".to_string()
+                "every push and tilt return is stable".to_string()
             } else {
                 format!("not stable in stage {}", unstable_stages(st).join(", "))
             },
@@ -512,17 +527,27 @@ pub fn plan_text(p: &PlanOut) -> String {
         for x in &st.stages {
             let _ = writeln!(
                 s,
-                "  stage {:<3} push {:>8.3}°  {:<10}  top belt speed {}",
+                "  stage {:<3} push {:>8.3}°  {:<10}  top belt speed {}{}",
                 x.stage,
                 x.push_deg,
                 if x.stable { "stable" } else { "NOT stable" },
-                speed_band(x.least_belt_speed, x.top_belt_speed, &p.units)
+                speed_band(x.least_belt_speed, x.top_belt_speed, &p.units),
+                match x.limited_by {
+                    Some(crate::stability::Motion::TiltReturn) => " (the tilt's return)",
+                    _ => "",
+                }
             );
         }
         let _ = writeln!(
             s,
-            "  plan top belt speed: {}; shortest fence at {} {u}/s: {}",
+            "  plan top belt speed: {}{}; shortest fence at {} {u}/s: {}",
             speed_band(st.least_belt_speed, st.top_belt_speed, &p.units),
+            st.limited_by.map_or(String::new(), |b| format!(
+                ", set by stage {}'s {} from {:.3}°",
+                b.stage,
+                b.motion.as_str(),
+                b.orientation_deg
+            )),
             st.belt_speed,
             st.shortest_fence
                 .map_or("none (slow the belt)".to_string(), |f| format!(

@@ -199,10 +199,7 @@ pub fn release(pf: &PushFunction, m: &Machine, j: usize, x: f64, alpha: f64) -> 
 /// of length `l`: up, held for the slide along the whole fence, down.
 pub fn tilt_phases(dir: TiltDir, phi: f64, l: f64, m: &Machine, row: &str) -> Vec<Phase> {
     let wt = rad(m.tilt_speed_deg);
-    let a = match dir {
-        TiltDir::Cw => -phi,
-        TiltDir::Ccw => phi,
-    };
+    let a = dir.fence_angle(phi);
     let up = phi.max(0.0) / wt;
     let hold = (slide_time(l, phi, m.belt_speed, wt) - up).max(0.0);
     let p = |duration: f64, from: f64, to: f64| Phase {

@@ -67,7 +67,8 @@ pub enum Failure {
     CatchTooLong,
     /// The part ended in another orientation than the plan's.
     WrongOrientation,
-    /// A push left `V_stable`: the fence and stop cannot hold the part for
+    /// A push, or the fence's return from a tilt, left `V_stable`: the
+    /// fence and stop cannot hold the part for
     /// every pressure distribution (checked after [`Program::check_pushes`]).
     UnstablePush,
     /// Physics: during a push the part left the fence or turned against it

@@ -30,6 +30,10 @@ pub struct StageCmd {
     /// and within [`PushCheck::slack`] past the command, the fence angle
     /// (radians, magnitude) where it does. A push that turns farther fails.
     pub push_limits: Vec<(usize, f64)>,
+    /// The same for the fence's return from the stage's tilt (at the tilt
+    /// speed, the part at the stop): the signed fence angle where it
+    /// leaves `V_stable`, for the commanded tilt on the nominal part.
+    pub return_limits: Vec<(usize, f64)>,
 }
 
 /// How [`Program::check_pushes`] checks pushes: the rig and speeds, and
@@ -41,8 +45,10 @@ pub struct PushCheck {
     /// The machine's fence and pivot (of the nominal part: the fence does
     /// not change with the part's center of friction).
     pub rig: crate::stability::Rig,
-    /// `v / |omega|`.
+    /// `v / |omega|` of the pushes.
     pub k: f64,
+    /// Push speed / tilt speed: a tilt return's `k` per the push's.
+    pub ratio: f64,
     /// The nominal center of friction, which the table is for.
     pub center: nalgebra::Point2<f64>,
     /// How far past each commanded push (radians) the table reaches.
@@ -89,6 +95,7 @@ impl Program {
                 catch_budget: budget,
                 possible: members(pf, &s.before),
                 push_limits: Vec::new(),
+                return_limits: Vec::new(),
             })
             .collect();
         Program {
@@ -140,7 +147,8 @@ impl Program {
     /// machine's belt and push speeds), so that [`run`] notes a push that
     /// leaves `V_stable` (not guaranteed for every pressure distribution),
     /// or, `strict`, fails it: fill each stage's [`StageCmd::push_limits`]
-    /// for the nominal part, 10° past the command (for push noise). A trial
+    /// for the nominal part, 10° past the command (for push noise), and
+    /// its [`StageCmd::return_limits`] for the tilt's return. A trial
     /// on a moved center of friction, or with a push noisier than that, is
     /// checked as it runs ([`PushCheck`]).
     ///
@@ -151,9 +159,11 @@ impl Program {
         let rig = Rig::of(m, part);
         let k = m.belt_speed / rad(m.push_speed_deg);
         let slack = rad(10.0);
+        let ratio = crate::stability::return_ratio(m);
         self.push_check = Some(PushCheck {
             rig,
             k,
+            ratio,
             center: part.center,
             slack,
             strict,
@@ -168,6 +178,17 @@ impl Program {
                     exit_angle(&cfg, &rig, reach, k).map(|a| (j, a))
                 })
                 .collect();
+            let from = s.tilt.0.fence_angle(s.tilt.1);
+            s.return_limits = s
+                .possible
+                .iter()
+                .filter_map(|&j| {
+                    let cfg = PushConfig::new(part, pf, pf.stable[j].edge, s.tilt.0.stop());
+                    crate::stability::PushCase::tilt_return(cfg, from, ratio)
+                        .exit(&rig, k)
+                        .map(|a| (j, a))
+                })
+                .collect();
         }
     }
 
@@ -178,6 +199,7 @@ impl Program {
             .map(|c| crate::stability::PushStage {
                 stop: c.tilt.0.stop(),
                 push: c.push,
+                tilt: c.tilt.0.fence_angle(c.tilt.1),
                 possible: c.possible.clone(),
             })
             .collect()

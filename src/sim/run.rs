@@ -47,6 +47,28 @@ fn push_leaves(
     crate::stability::exit_angle(&cfg, &c.rig, alpha, c.k)
 }
 
+/// Where (signed fence angle, radians) the fence's return from tilt `phi`
+/// of stage `s` leaves `V_stable` with the part on stable edge `j`, if it
+/// does: from the stage's table for the commanded tilt on the nominal part
+/// and an expected orientation, else tested on this part and tilt.
+fn return_leaves(
+    part: &Part,
+    pf: &PushFunction,
+    s: &StageCmd,
+    c: &PushCheck,
+    j: usize,
+    phi: f64,
+) -> Option<f64> {
+    let nominal = (part.center - c.center).norm() <= 1e-9 * part.max_radius();
+    if nominal && (phi - s.tilt.1).abs() <= 1e-12 && s.possible.contains(&j) {
+        return s.return_limits.iter().find(|(jj, _)| *jj == j).map(|l| l.1);
+    }
+    let stop = s.tilt.0.stop();
+    let cfg = crate::mechanics::stable_push::PushConfig::new(part, pf, pf.stable[j].edge, stop);
+    crate::stability::PushCase::tilt_return(cfg, s.tilt.0.fence_angle(phi), c.ratio)
+        .exit(&c.rig, c.k)
+}
+
 /// The run's state as it goes: the clock, where the part is, what it has
 /// done.
 struct Runner<'a> {
@@ -246,6 +268,29 @@ pub fn run(
                 );
                 return r.done(Some(f), None, at);
             }
+        }
+        // The fence's return from the tilt, the part at the stop.
+        let returned = prog
+            .push_check
+            .and_then(|c| return_leaves(part, pf, s, &c, j, phi).map(|lim| (lim, c.strict)));
+        if let Some((lim, strict)) = returned {
+            let at = r.t - lim.abs() / rad(m.tilt_speed_deg);
+            let what = format!(
+                "stage {}: the fence's return from the tilt leaves V_stable at {:.2}°",
+                k + 1,
+                deg(lim)
+            );
+            if strict {
+                r.ev(at, format!("{what}: the stop cannot hold the part"));
+                return r.done(Some(Failure::UnstablePush), None, at);
+            }
+            if !r.unguaranteed {
+                r.ev(
+                    at,
+                    format!("{what}: not guaranteed for every pressure distribution"),
+                );
+            }
+            r.unguaranteed = true;
         }
         r.ev(
             r.t,

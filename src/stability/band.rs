@@ -1,9 +1,13 @@
 //! Searches over the belt speed and the fence length: the band of belt
 //! speeds at which pushes stay in `V_stable`, and the shortest fence.
 
+use nalgebra::Point2;
+use serde::Serialize;
+
 use super::rig::{Rig, push_angles};
 use crate::machine::Pivot;
 use crate::mechanics::stable_push::PushConfig;
+use crate::mechanics::tilt::Stop;
 
 /// Relative precision of the bisections.
 const REL_TOL: f64 = 1e-6;
@@ -28,10 +32,8 @@ pub fn band(
         return None;
     }
     band_at(
-        cfg,
+        &PushCase::new(cfg.clone(), push),
         rig,
-        push,
-        &push_angles(push),
         k_ref,
         [floor, cap],
         false,
@@ -39,14 +41,11 @@ pub fn band(
     .ok()
 }
 
-/// [`band`] over the given fence angles, the fence already checked (and
-/// `k_ref` too when `checked`); `Err` names the first angle (index) not
-/// stable at `k_ref`.
+/// [`band`] of one case, the fence already checked (and `k_ref` too when
+/// `checked`); `Err` names the first angle (index) not stable at `k_ref`.
 fn band_at(
-    cfg: &PushConfig,
+    c: &PushCase,
     rig: &Rig,
-    push: f64,
-    angles: &[f64],
     k_ref: f64,
     [floor, cap]: [f64; 2],
     checked: bool,
@@ -55,11 +54,8 @@ fn band_at(
     // With a fixed pivot and the belt stopped the part turns about the
     // joint at every angle: one test for all of them.
     let mut stopped: Option<bool> = None;
-    for (i, &th) in angles.iter().enumerate() {
-        let ok = |k: f64| {
-            let (q, sigma) = rig.center(cfg, push, th, k);
-            cfg.stable(q, sigma)
-        };
+    for (i, &th) in c.angles.iter().enumerate() {
+        let ok = |k: f64| c.stable_at(rig, th, k);
         if !checked && !ok(k_ref) {
             return Err(i);
         }
@@ -107,13 +103,49 @@ pub const SCAN_RATIO: f64 = 1.05;
 /// The scan's slowest nonzero `k`, in part radii (below it: a stopped belt).
 const SCAN_FLOOR_RADII: f64 = 1e-3;
 
-/// One push of one configuration, ready for the belt-speed searches.
+/// Which motion of the fence holds the part at its stop.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Motion {
+    /// The stage's stable push, from 0° to the push angle at the push
+    /// speed.
+    Push,
+    /// The fence's return from the tilt to 0°, at the tilt speed, with the
+    /// part already at the stop (the paper's Figure 9 below 0°): a push
+    /// like any other, turning the same way as the stage's push.
+    TiltReturn,
+}
+
+impl Motion {
+    /// Its name in reports.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Motion::Push => "push",
+            Motion::TiltReturn => "tilt return",
+        }
+    }
+}
+
+/// One motion of the fence holding one configuration at its stop, ready
+/// for the belt-speed searches: a push, or a tilt's return.
+///
+/// Every search runs in the push's `k = v / |omega_push|`; a motion at
+/// another speed scales it by `ratio` (a tilt's return at `omega_tilt`
+/// has `k_return = k * omega_push / omega_tilt`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PushCase {
     /// The part at its stop.
     pub cfg: PushConfig,
-    /// The push, radians.
+    /// The push, radians (for a tilt return: the signed fence angle it
+    /// starts from).
     pub push: f64,
+    /// Which motion.
+    pub motion: Motion,
+    /// Sense of the fence's turn, +1 CCW.
+    sense: f64,
+    /// This motion's `k` per push `k`.
+    ratio: f64,
+    /// The sampled fence angles, in the order the fence passes them.
     angles: Vec<f64>,
 }
 
@@ -124,7 +156,58 @@ impl PushCase {
             angles: push_angles(push),
             cfg,
             push,
+            motion: Motion::Push,
+            sense: if push >= 0.0 { 1.0 } else { -1.0 },
+            ratio: 1.0,
         }
+    }
+
+    /// The return of `cfg` to 0° from a tilt that left the fence at signed
+    /// angle `from` (CW, negative, for the right stop), at `ratio` = push
+    /// speed / tilt speed. The fence turns back toward 0°: CCW at the
+    /// right stop, CW at the left, as the stage's push does.
+    pub fn tilt_return(cfg: PushConfig, from: f64, ratio: f64) -> PushCase {
+        let sense = match cfg.stop {
+            Stop::Right => 1.0,
+            Stop::Left => -1.0,
+        };
+        // The fence passes `from` first.
+        let mut angles = push_angles(from);
+        angles.reverse();
+        PushCase {
+            angles,
+            cfg,
+            push: from,
+            motion: Motion::TiltReturn,
+            sense,
+            ratio,
+        }
+    }
+
+    /// The sampled fence angles, in the order the fence passes them.
+    pub fn angles(&self) -> &[f64] {
+        &self.angles
+    }
+
+    /// The part's rotation center and its sense at fence angle `th` for
+    /// push `k` ([`Rig::center`] at this motion's own `k`).
+    pub fn center(&self, rig: &Rig, th: f64, k: f64) -> (Point2<f64>, f64) {
+        rig.center(&self.cfg, self.sense, th, k * self.ratio)
+    }
+
+    /// Whether the part is held at fence angle `th` for push `k`.
+    pub fn stable_at(&self, rig: &Rig, th: f64, k: f64) -> bool {
+        let (q, sigma) = self.center(rig, th, k);
+        self.cfg.stable(q, sigma)
+    }
+
+    /// The first fence angle (signed, in the order the fence passes them)
+    /// at which the motion leaves `V_stable` at push `k`, refined between
+    /// samples; `None` if it never does. A fence shorter than the resting
+    /// edge fails at once.
+    pub fn exit(&self, rig: &Rig, k: f64) -> Option<f64> {
+        let short = rig.fence < self.cfg.min_fence();
+        super::rig::first_exit(&self.angles, short, |th| self.stable_at(rig, th, k))
     }
 }
 
@@ -156,44 +239,75 @@ pub fn stable_band(
     bound: Option<f64>,
     cap: f64,
 ) -> Option<[f64; 2]> {
-    stable_band_and_machine(cases, rig, k_machine, bound, cap).0
+    stable_band_and_machine(cases, rig, k_machine, bound, cap).band
 }
 
-/// [`stable_band`], and whether every push is stable at the machine's
-/// speed (so the band is the machine's).
+/// What [`stable_band`] found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Found {
+    /// The band (as [`stable_band`] returns it).
+    pub band: Option<[f64; 2]>,
+    /// Every motion is stable at the machine's speed (so the band is the
+    /// machine's).
+    pub at_machine: bool,
+    /// The case (index) whose limit is the band's top, when one is (not
+    /// the cap or the bound).
+    pub binding: Option<usize>,
+}
+
+/// [`stable_band`], with whether every motion is stable at the machine's
+/// speed and which one sets the top.
 pub(crate) fn stable_band_and_machine(
     cases: &[PushCase],
     rig: &Rig,
     k_machine: f64,
     bound: Option<f64>,
     cap: f64,
-) -> (Option<[f64; 2]>, bool) {
+) -> Found {
+    let none = |binding| Found {
+        band: None,
+        at_machine: false,
+        binding,
+    };
     if cases.is_empty() {
-        return (Some([0.0, cap]), true);
+        return Found {
+            band: Some([0.0, cap]),
+            at_machine: true,
+            binding: None,
+        };
     }
-    if cases.iter().any(|c| rig.fence < c.cfg.min_fence()) {
-        return (None, false);
+    if let Some(i) = cases.iter().position(|c| rig.fence < c.cfg.min_fence()) {
+        return none(Some(i));
     }
     let r_max = cases.iter().map(|c| c.cfg.r_max).fold(0.0, f64::max);
     let floor = SCAN_FLOOR_RADII * r_max;
     let top = bound.map_or(cap, |b| b.min(cap));
     // The band the machine runs in, when every push is stable at its speed.
-    let at_machine = |c: &PushCase| {
-        c.angles.iter().all(|&th| {
-            let (q, sigma) = rig.center(&c.cfg, c.push, th, k_machine);
-            c.cfg.stable(q, sigma)
-        })
-    };
+    let at_machine = |c: &PushCase| c.angles.iter().all(|&th| c.stable_at(rig, th, k_machine));
     if k_machine <= top && cases.iter().all(at_machine) {
-        let mut b = Ok([0.0, top]);
-        for c in cases {
-            b = b.and_then(|b| band_at(&c.cfg, rig, c.push, &c.angles, k_machine, b, true));
+        let mut b = [0.0, top];
+        let mut binding = None;
+        for (i, c) in cases.iter().enumerate() {
+            match band_at(c, rig, k_machine, b, true) {
+                Ok(nb) => {
+                    if nb[1] < b[1] {
+                        binding = Some(i);
+                    }
+                    b = nb;
+                }
+                Err(_) => return none(Some(i)),
+            }
         }
-        return (b.ok(), true);
+        return Found {
+            band: Some(b),
+            at_machine: true,
+            binding,
+        };
     }
     // No common band reaches above `k`; it is the least top of the bands
     // found so far, and every band found holds it or lowers it.
     let mut k = top;
+    let mut binding = None;
     let mut bands: Vec<Option<[f64; 2]>> = vec![None; cases.len()];
     let mut hints = vec![0usize; cases.len()];
     loop {
@@ -203,11 +317,12 @@ pub(crate) fn stable_band_and_machine(
                 continue;
             }
             let Some(b) = case_band_below(c, rig, k, floor, &mut hints[i]) else {
-                return (None, false);
+                return none(Some(i));
             };
             bands[i] = Some(b);
             if b[1] < k {
                 k = b[1];
+                binding = Some(i);
                 moved = true;
             }
         }
@@ -216,7 +331,11 @@ pub(crate) fn stable_band_and_machine(
         }
     }
     let lo = bands.iter().flatten().map(|b| b[0]).fold(0.0, f64::max);
-    (Some([lo, k]), false)
+    Found {
+        band: Some([lo, k]),
+        at_machine: false,
+        binding,
+    }
 }
 
 /// One push's highest band at or below `k` (its top at most `k`): the
@@ -228,10 +347,7 @@ fn case_band_below(
     floor: f64,
     hint: &mut usize,
 ) -> Option<[f64; 2]> {
-    let ok = |th: f64, k: f64| {
-        let (q, sigma) = rig.center(&c.cfg, c.push, th, k);
-        c.cfg.stable(q, sigma)
-    };
+    let ok = |th: f64, k: f64| c.stable_at(rig, th, k);
     let mut stable_at = |k: f64| {
         if !ok(c.angles[*hint], k) {
             return false;
@@ -257,7 +373,7 @@ fn case_band_below(
         let next = g / SCAN_RATIO;
         g = if next < floor { 0.0 } else { next };
     }
-    band_at(&c.cfg, rig, c.push, &c.angles, g, [0.0, above], true).ok()
+    band_at(c, rig, g, [0.0, above], true).ok()
 }
 
 /// The shortest fence, from `floor` up to `cap`, on which the push stays in
@@ -271,13 +387,14 @@ pub fn shortest_fence(
     floor: f64,
     cap: f64,
 ) -> Option<f64> {
-    let mut best = floor.max(cfg.min_fence()).max(1e-9 * cfg.r_max);
-    for th in push_angles(push) {
-        let ok = |l: f64| {
-            let rig = Rig { fence: l, pivot };
-            let (q, sigma) = rig.center(cfg, push, th, k);
-            cfg.stable(q, sigma)
-        };
+    shortest_fence_of(&PushCase::new(cfg.clone(), push), pivot, k, floor, cap)
+}
+
+/// [`shortest_fence`] of one motion, at push `k`.
+pub fn shortest_fence_of(c: &PushCase, pivot: Pivot, k: f64, floor: f64, cap: f64) -> Option<f64> {
+    let mut best = floor.max(c.cfg.min_fence()).max(1e-9 * c.cfg.r_max);
+    for &th in &c.angles {
+        let ok = |l: f64| c.stable_at(&Rig { fence: l, pivot }, th, k);
         if ok(best) {
             continue;
         }

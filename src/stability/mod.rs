@@ -44,7 +44,9 @@ pub mod rig;
 use serde::Serialize;
 
 use band::stable_band_and_machine;
-pub use band::{PushCase, SCAN_RATIO, band, shortest_fence, stable_band, top_k};
+pub use band::{
+    Motion, PushCase, SCAN_RATIO, band, shortest_fence, shortest_fence_of, stable_band, top_k,
+};
 pub use picture::{
     LimitingPush, PushPicture, RegionMap, SpeedCurve, fit_aspect, limiting_push, push_picture,
     region_map,
@@ -66,6 +68,10 @@ pub struct PushStage {
     pub stop: Stop,
     /// Push angle, radians.
     pub push: f64,
+    /// The fence's signed angle at the end of the tilt before the push
+    /// (radians; CW, negative, for the right stop; 0 for no tilt): the
+    /// fence returns from it to 0° with the part at the stop.
+    pub tilt: f64,
     /// Possible orientations (indices into the push function's stable
     /// edges, every member of every possible class).
     pub possible: Vec<usize>,
@@ -82,6 +88,7 @@ impl PushStage {
             .map(|s| PushStage {
                 stop: s.command.tilt.stop(),
                 push: s.command.push,
+                tilt: s.command.tilt.fence_angle(s.command.tilt_angle),
                 possible: crate::plan::members(pf, &s.before),
             })
             .collect()
@@ -94,6 +101,7 @@ impl PushStage {
             .map(|s| PushStage {
                 stop: s.tilt.stop(),
                 push: s.push,
+                tilt: s.tilt.fence_angle(s.tilt_angle),
                 possible: crate::plan::members(pf, &s.before),
             })
             .collect()
@@ -109,13 +117,22 @@ pub struct CaseReport {
     #[serde(skip)]
     pub stable: usize,
     /// Fence angle (degrees, magnitude) where the rotation center leaves
-    /// `V_stable` at the machine's speeds; `None` when it never does.
+    /// `V_stable` during the push at the machine's speeds; `None` when it
+    /// never does.
     pub leaves_at_deg: Option<f64>,
+    /// The same for the fence's return from the tilt: the signed fence
+    /// angle (degrees, between the tilt's and 0°) where the part leaves
+    /// `V_stable` as the fence turns back at the tilt speed; `None` when
+    /// it never does (or the stage has no tilt).
+    pub return_leaves_at_deg: Option<f64>,
     /// Top belt speed for this orientation (length units / s): the top of
-    /// its band of stable speeds ([`stable_band`]: the band holding the
-    /// machine's speed if the push is stable there, else the highest);
-    /// `None`: stable at any speed up to the search cap; `0`: at none.
+    /// its band of stable speeds over its push and its tilt's return
+    /// ([`stable_band`]: the band holding the machine's speed if both are
+    /// stable there, else the highest); `None`: stable at any speed up to
+    /// the search cap; `0`: at none.
     pub top_belt_speed: Option<f64>,
+    /// Which motion sets that top (`None`: the cap does).
+    pub limited_by: Option<Motion>,
     /// The slowest belt speed of that band: `0` unless a slower belt makes
     /// the push unstable too (a short fence, whose pivot sits under the
     /// part).
@@ -160,11 +177,21 @@ pub struct StageReport {
     pub stage: usize,
     /// Push, degrees.
     pub push_deg: f64,
-    /// Stable at the machine's speeds for every possible orientation.
+    /// The fence's signed angle at the end of the stage's tilt, degrees:
+    /// the return starts there.
+    pub tilt_deg: f64,
+    /// The push and the tilt's return are stable at the machine's speeds
+    /// for every possible orientation.
     pub stable: bool,
+    /// The push alone is.
+    pub push_stable: bool,
+    /// The tilt's return alone is (at the tilt speed).
+    pub return_stable: bool,
     /// The stage's top belt speed, of its band for every possible
-    /// orientation (as for the plan).
+    /// orientation, over the push and the return (as for the plan).
     pub top_belt_speed: Option<f64>,
+    /// Which motion sets that top (`None`: the cap does).
+    pub limited_by: Option<Motion>,
     /// The slowest belt speed of the stage's band.
     pub least_belt_speed: f64,
     /// Each possible orientation.
@@ -178,6 +205,9 @@ pub struct PlanStability {
     pub belt_speed: f64,
     /// The machine's push speed, degrees / s.
     pub push_speed_deg: f64,
+    /// The machine's tilt speed, degrees / s: the fence's return from each
+    /// tilt, with the part at the stop, is analysed at it.
+    pub tilt_speed_deg: f64,
     /// The fence length analysed.
     pub fence_length: f64,
     /// Per stage.
@@ -192,9 +222,39 @@ pub struct PlanStability {
     pub top_belt_speed: Option<f64>,
     /// The slowest belt speed of that band (`0` but for short fences).
     pub least_belt_speed: f64,
-    /// The shortest fence that keeps every push stable at the machine's belt
-    /// speed (`None`: none up to a thousand part radii).
+    /// What sets the top: the first stage (1-based), orientation and
+    /// motion whose limit it is (`None`: the cap).
+    pub limited_by: Option<Binding>,
+    /// The shortest fence that keeps every push and tilt return stable at
+    /// the machine's belt speed (`None`: none up to a thousand part radii).
     pub shortest_fence: Option<f64>,
+}
+
+/// The (stage, orientation, motion) whose limit is a band's top.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Binding {
+    /// 1-based stage number.
+    pub stage: usize,
+    /// Orientation (stable edge's angle), degrees.
+    pub orientation_deg: f64,
+    /// The push or the tilt's return.
+    pub motion: Motion,
+}
+
+/// The motions that hold the part at its stop in one orientation of one
+/// stage: the push, then the tilt's return when the stage tilts.
+/// `ratio` is push speed / tilt speed (the return's `k` per the push's).
+pub fn motions(cfg: PushConfig, st: &PushStage, ratio: f64) -> Vec<PushCase> {
+    let ret = (st.tilt != 0.0).then(|| PushCase::tilt_return(cfg.clone(), st.tilt, ratio));
+    std::iter::once(PushCase::new(cfg, st.push))
+        .chain(ret)
+        .collect()
+}
+
+/// Push speed / tilt speed on machine `m`: the `k` of a tilt's return per
+/// the push's.
+pub fn return_ratio(m: &Machine) -> f64 {
+    m.push_speed_deg / m.tilt_speed_deg
 }
 
 /// The search caps: belt speeds up to this many part radii per radian of
@@ -213,19 +273,33 @@ pub fn belt_speed_band(
     let rig = Rig::of(m, part);
     let omega = rad(m.push_speed_deg);
     let cap = CAP_RADII * part.max_radius();
+    let ratio = return_ratio(m);
     let cases: Vec<PushCase> = stages
         .iter()
         .flat_map(|st| {
-            st.possible.iter().map(|&j| {
-                PushCase::new(
+            st.possible.iter().flat_map(move |&j| {
+                motions(
                     PushConfig::new(part, pf, pf.stable[j].edge, st.stop),
-                    st.push,
+                    st,
+                    ratio,
                 )
             })
         })
         .collect();
     let b = stable_band(&cases, &rig, m.belt_speed / omega, None, cap);
     speeds(b, omega, cap)
+}
+
+/// A band in `k` in words: "from 12.8 to 36.5 mm/s", "up to 36.5 mm/s",
+/// "from 12.8 mm/s up".
+fn band_words(b: [f64; 2], omega: f64, cap: f64, units: &str) -> String {
+    let (lo, hi) = (b[0] * omega, b[1] * omega);
+    match (lo > 0.0, b[1] < cap) {
+        (true, true) => format!("from {lo:.1} to {hi:.1} {units}/s"),
+        (false, true) => format!("up to {hi:.1} {units}/s"),
+        (true, false) => format!("only from {lo:.1} {units}/s up"),
+        (false, false) => "at any speed".to_string(),
+    }
 }
 
 /// A band in `k` as belt speeds `(slowest, top)`: `top` `None` at the cap,
@@ -255,8 +329,9 @@ pub fn analyze(part: &Part, pf: &PushFunction, stages: &[PushStage], m: &Machine
 }
 
 /// One (push, orientation) case of [`analyze_on`]: its report, the fence
-/// it needs at the machine's speed, and the case for the group searches.
-type CaseResult = (CaseReport, Option<f64>, PushCase);
+/// it needs at the machine's speed, and its motions for the group
+/// searches.
+type CaseResult = (CaseReport, Option<f64>, Vec<PushCase>);
 
 /// [`analyze`] on at most `threads` threads (the dashboard's background
 /// analysis takes one, leaving the rest to the screen).
@@ -273,11 +348,13 @@ pub fn analyze_on(
         PlanStability {
             belt_speed: m.belt_speed,
             push_speed_deg: m.push_speed_deg,
+            tilt_speed_deg: m.tilt_speed_deg,
             fence_length: m.fence_len(part),
             stages: vec![],
             stable: true,
             top_belt_speed: None,
             least_belt_speed: 0.0,
+            limited_by: None,
             shortest_fence: None,
         }
     })
@@ -303,37 +380,64 @@ pub fn analyze_with(
         .enumerate()
         .flat_map(|(i, st)| st.possible.iter().map(move |&j| (i, j)))
         .collect();
+    let ratio = return_ratio(m);
     // One case: (report, the fence it needs at the machine's speed).
     let one = |&(i, j): &(usize, usize)| -> CaseResult {
         let st = &stages[i];
         let cfg = PushConfig::new(part, pf, pf.stable[j].edge, st.stop);
-        let case = PushCase::new(cfg, st.push);
-        let (band_k, at_machine) =
-            stable_band_and_machine(std::slice::from_ref(&case), &rig, k_machine, None, k_cap);
-        let leaves = if at_machine {
-            None
-        } else {
-            exit_angle(&case.cfg, &rig, st.push, k_machine)
+        let cases = motions(cfg, st, ratio);
+        let found = stable_band_and_machine(&cases, &rig, k_machine, None, k_cap);
+        let exit = |m: Motion| {
+            let c = cases.iter().find(|c| c.motion == m)?;
+            if found.at_machine {
+                None
+            } else {
+                c.exit(&rig, k_machine)
+            }
         };
-        let (least, top) = speeds(band_k, omega, k_cap);
-        let cfg = &case.cfg;
+        let leaves = exit(Motion::Push).map(f64::abs);
+        let return_leaves = exit(Motion::TiltReturn);
+        let (least, top) = speeds(found.band, omega, k_cap);
+        let cfg = &cases[0].cfg;
         // The part must fit on the fence: its width along it.
         let width = cfg.stop_x - cfg.hull.iter().map(|p| p.x).fold(f64::MAX, f64::min);
-        let fence = shortest_fence(cfg, m.pivot, st.push, k_machine, width, CAP_RADII * r);
-        let why = band_k.is_none().then(|| {
-            let stopped = shortest_fence(cfg, m.pivot, st.push, 0.0, width, CAP_RADII * r);
-            why_unstable(cfg, &rig, stopped, &part.units)
+        let fence_at = |k: f64| {
+            cases.iter().try_fold(0.0f64, |acc, c| {
+                shortest_fence_of(c, m.pivot, k, width, CAP_RADII * r).map(|f| acc.max(f))
+            })
+        };
+        let fence = fence_at(k_machine);
+        let why = found.band.is_none().then(|| {
+            let fix = why_unstable(cfg, &rig, fence_at(0.0), &part.units);
+            // Each motion alone may have speeds, just not the same ones.
+            let alone: Vec<_> = cases
+                .iter()
+                .map(|c| stable_band(std::slice::from_ref(c), &rig, k_machine, None, k_cap))
+                .collect();
+            match alone[..] {
+                [Some(p), Some(r)] => format!(
+                    "the push holds the part at belt speeds {}, the tilt's return (at {}°/s) {}: no speed does both; {}",
+                    band_words(p, omega, k_cap, &part.units),
+                    m.tilt_speed_deg,
+                    band_words(r, omega, k_cap, &part.units),
+                    fix.strip_prefix("the fence cannot hold the part even with the belt stopped: ")
+                        .unwrap_or(&fix)
+                ),
+                _ => fix,
+            }
         });
         let report = CaseReport {
             orientation_deg: crate::angle::out_deg(pf.stable[j].angle),
             stable: j,
             leaves_at_deg: leaves.map(crate::angle::deg),
+            return_leaves_at_deg: return_leaves.map(crate::angle::deg),
             top_belt_speed: top,
+            limited_by: found.binding.map(|b| cases[b].motion),
             least_belt_speed: least,
-            band_k,
+            band_k: found.band,
             why_unstable: why,
         };
-        (report, fence, case)
+        (report, fence, cases)
     };
     let threads = threads.clamp(1, jobs.len().max(1));
     // Workers take the next case as they finish (cases differ a lot in
@@ -369,54 +473,123 @@ pub fn analyze_with(
     let shortest = results
         .iter()
         .try_fold(0.0f64, |acc, (_, f, _)| f.map(|f| acc.max(f)));
-    let (reports, cases): (Vec<CaseReport>, Vec<PushCase>) =
-        results.into_iter().map(|(r, _, c)| (r, c)).unzip();
+    // Each motion's (stage, report) for naming what binds.
+    let mut owner: Vec<(usize, usize)> = Vec::new();
+    let mut reports: Vec<CaseReport> = Vec::with_capacity(results.len());
+    let mut cases: Vec<PushCase> = Vec::new();
+    for (n, (rep, _, cs)) in results.into_iter().enumerate() {
+        owner.extend(std::iter::repeat_n((jobs[n].0, n), cs.len()));
+        reports.push(rep);
+        cases.extend(cs);
+    }
+    let binding = |b: Option<usize>, offset: usize| {
+        b.map(|b| {
+            let (stage, n) = owner[offset + b];
+            Binding {
+                stage: stage + 1,
+                orientation_deg: reports[n].orientation_deg,
+                motion: cases[offset + b].motion,
+            }
+        })
+    };
     // A group's band lies under the least top of its members': scan from
     // there.
     let least_top = |bands: &mut dyn Iterator<Item = Option<[f64; 2]>>| {
         Some(bands.map(|b| b.map_or(0.0, |b| b[1])).fold(k_cap, f64::min))
     };
-    let mut from = 0;
+    let (mut from, mut from_case) = (0, 0);
     let mut stage_bands = Vec::with_capacity(stages.len());
+    let mut stage_binds = Vec::with_capacity(stages.len());
     let out: Vec<StageReport> = stages
         .iter()
         .enumerate()
         .map(|(i, st)| {
             let n = st.possible.len();
             let rs = &reports[from..from + n];
-            let b = stable_band(
-                &cases[from..from + n],
-                &rig,
-                k_machine,
-                least_top(&mut rs.iter().map(|r| r.band_k)),
-                k_cap,
-            );
-            stage_bands.push(b);
-            let (least, top) = speeds(b, omega, k_cap);
-            from += n;
-            StageReport {
+            let nc = owner[from_case..].iter().take_while(|o| o.0 == i).count();
+            // A member without a band leaves the stage none.
+            let bandless = rs.iter().find(|r| r.band_k.is_none());
+            let found = match bandless {
+                Some(_) => band::Found {
+                    band: None,
+                    at_machine: false,
+                    binding: None,
+                },
+                None => stable_band_and_machine(
+                    &cases[from_case..from_case + nc],
+                    &rig,
+                    k_machine,
+                    least_top(&mut rs.iter().map(|r| r.band_k)),
+                    k_cap,
+                ),
+            };
+            stage_bands.push(found.band);
+            let named = |r: &CaseReport| {
+                Some(Binding {
+                    stage: i + 1,
+                    orientation_deg: r.orientation_deg,
+                    motion: r.limited_by?,
+                })
+            };
+            // With the band at the bound its top is a member's own.
+            let bind = bandless
+                .and_then(named)
+                .or_else(|| binding(found.binding, from_case))
+                .or_else(|| {
+                    let hi = found.band?[1];
+                    named(rs.iter().find(|r| r.band_k.is_some_and(|b| b[1] == hi))?)
+                });
+            stage_binds.push(bind);
+            let (least, top) = speeds(found.band, omega, k_cap);
+            let push_stable = rs.iter().all(|c| c.leaves_at_deg.is_none());
+            let return_stable = rs.iter().all(|c| c.return_leaves_at_deg.is_none());
+            let rep = StageReport {
                 stage: i + 1,
                 push_deg: crate::angle::out_deg_signed(st.push),
-                stable: rs.iter().all(|c| c.leaves_at_deg.is_none()),
+                tilt_deg: crate::angle::out_deg_signed(st.tilt),
+                stable: push_stable && return_stable,
+                push_stable,
+                return_stable,
                 top_belt_speed: top,
+                limited_by: bind.map(|b| b.motion),
                 least_belt_speed: least,
                 cases: rs.to_vec(),
-            }
+            };
+            from += n;
+            from_case += nc;
+            rep
         })
         .collect();
-    let bound = least_top(&mut stage_bands.into_iter());
-    let (least, top) = speeds(
-        stable_band(&cases, &rig, k_machine, bound, k_cap),
-        omega,
-        k_cap,
-    );
+    let bound = least_top(&mut stage_bands.iter().copied());
+    let bandless = stage_bands.iter().position(Option::is_none);
+    let found = match bandless {
+        Some(_) => band::Found {
+            band: None,
+            at_machine: false,
+            binding: None,
+        },
+        None => stable_band_and_machine(&cases, &rig, k_machine, bound, k_cap),
+    };
+    let limited_by = bandless
+        .and_then(|i| stage_binds[i])
+        .or_else(|| binding(found.binding, 0))
+        .or_else(|| {
+            let hi = found.band?[1];
+            let i = stage_bands
+                .iter()
+                .position(|b| b.is_some_and(|b| b[1] == hi))?;
+            stage_binds[i]
+        });
+    let (least, top) = speeds(found.band, omega, k_cap);
     Some(PlanStability {
         belt_speed: m.belt_speed,
         push_speed_deg: m.push_speed_deg,
+        tilt_speed_deg: m.tilt_speed_deg,
         fence_length: rig.fence,
         stable: out.iter().all(|s| s.stable),
         top_belt_speed: top,
         least_belt_speed: least,
+        limited_by,
         stages: out,
         shortest_fence: shortest,
     })

@@ -80,18 +80,24 @@ pub fn curve(cfg: &PushConfig, rig: &Rig, push: f64, k: f64) -> Vec<(f64, Point2
 /// The first fence angle (magnitude, radians) at which the push leaves
 /// `V_stable` at `k`, refined between samples; `None` if it never does.
 pub fn exit_angle(cfg: &PushConfig, rig: &Rig, push: f64, k: f64) -> Option<f64> {
-    // A fence shorter than the resting edge does not hold it at all.
-    if rig.fence < cfg.min_fence() {
-        return Some(0.0);
-    }
     let ok = |th: f64| {
         let (q, sigma) = rig.center(cfg, push, th, k);
         cfg.stable(q, sigma)
     };
-    let angles = push_angles(push);
+    first_exit(&push_angles(push), rig.fence < cfg.min_fence(), ok).map(f64::abs)
+}
+
+/// The first of `angles` (in the order the fence passes them) where `ok`
+/// fails, refined toward the one before; the first angle when `short` (a
+/// fence shorter than the resting edge does not hold it at all).
+pub(crate) fn first_exit(angles: &[f64], short: bool, ok: impl Fn(f64) -> bool) -> Option<f64> {
+    let first = *angles.first()?;
+    if short {
+        return Some(first);
+    }
     let first_bad = angles.iter().position(|&th| !ok(th))?;
     if first_bad == 0 {
-        return Some(0.0);
+        return Some(first);
     }
     let (mut lo, mut hi) = (angles[first_bad - 1], angles[first_bad]);
     for _ in 0..30 {
@@ -102,5 +108,5 @@ pub fn exit_angle(cfg: &PushConfig, rig: &Rig, push: f64, k: f64) -> Option<f64>
             hi = mid;
         }
     }
-    Some(hi.abs())
+    Some(hi)
 }

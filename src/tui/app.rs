@@ -654,6 +654,7 @@ impl App {
             push: PushStage {
                 stop: st.command.tilt.stop(),
                 push: st.command.push,
+                tilt: st.command.tilt.fence_angle(st.command.tilt_angle),
                 possible: possible.clone(),
             },
             stable: possible[case],
