@@ -43,6 +43,14 @@ pub fn band(
 
 /// [`band`] of one case, the fence already checked (and `k_ref` too when
 /// `checked`); `Err` names the first angle (index) not stable at `k_ref`.
+///
+/// The band's ends are the least of the angles' upper boundaries and the
+/// greatest of their lower ones. A first pass goes over the angles with the
+/// band so far and bisects an angle's boundary only where the band's end
+/// fails there, to [`COARSE_TOL`]; then [`refine`] brings the end to
+/// [`REL_TOL`] on the angles that may still hold it. (Bisecting every
+/// failing angle to full precision costs as much again: along a push the
+/// boundary drops a little from one angle to the next.)
 fn band_at(
     c: &PushCase,
     rig: &Rig,
@@ -51,6 +59,12 @@ fn band_at(
     checked: bool,
 ) -> Result<[f64; 2], usize> {
     let (mut lo, mut hi) = (floor.min(k_ref), cap.max(k_ref));
+    let n = c.angles.len();
+    // What each angle is known stable at: its upper boundary is at or above
+    // `top[i]`, its lower one at or below `bottom[i]`.
+    let (mut top, mut bottom) = (vec![hi; n], vec![lo; n]);
+    // The last angle bisected on each side, and its failing side.
+    let (mut top_bad, mut bottom_bad) = (None, None);
     // With a fixed pivot and the belt stopped the part turns about the
     // joint at every angle: one test for all of them.
     let mut stopped: Option<bool> = None;
@@ -60,8 +74,11 @@ fn band_at(
             return Err(i);
         }
         if hi > k_ref && !ok(hi) {
-            hi = boundary(k_ref, hi, ok);
+            let (good, bad) = bracket(k_ref, hi, ok, COARSE_TOL);
+            hi = good;
+            top_bad = Some((i, bad));
         }
+        top[i] = hi;
         if lo < k_ref {
             let lo_ok = if lo == 0.0 && rig.pivot == Pivot::Fixed {
                 *stopped.get_or_insert_with(|| ok(0.0))
@@ -69,17 +86,58 @@ fn band_at(
                 ok(lo)
             };
             if !lo_ok {
-                lo = boundary(k_ref, lo, ok);
+                let (good, bad) = bracket(k_ref, lo, ok, COARSE_TOL);
+                lo = good;
+                bottom_bad = Some((i, bad));
             }
         }
+        bottom[i] = lo;
+    }
+    let ok_at = |j: usize, k: f64| c.stable_at(rig, c.angles[j], k);
+    if let Some((i, bad)) = top_bad {
+        hi = refine(&top, (i, hi, bad), ok_at, |known, t| known >= t);
+    }
+    if let Some((i, bad)) = bottom_bad {
+        lo = refine(&bottom, (i, lo, bad), ok_at, |known, t| known <= t);
     }
     Ok([lo, hi])
 }
 
+/// Relative precision of the first pass's bisections ([`band_at`],
+/// [`shortest_fence_of`]).
+const COARSE_TOL: f64 = 1e-2;
+
+/// The extreme over angles of their boundaries, to [`REL_TOL`], from a
+/// first pass at coarse precision: `known[j]` is a value angle `j` is
+/// stable at (`covers(known[j], t)`: so it is at `t` too, each ray crossing
+/// the region's boundary once), angle `i`'s boundary lies between `good`
+/// (the first pass's answer) and `bad`. Angle `i` is bisected to full
+/// precision, then each angle not known to hold there is tested and, where
+/// it fails, bisected.
+fn refine(
+    known: &[f64],
+    (i, good, bad): (usize, f64, f64),
+    ok: impl Fn(usize, f64) -> bool,
+    covers: impl Fn(f64, f64) -> bool,
+) -> f64 {
+    let mut t = boundary(good, bad, |k| ok(i, k));
+    for (j, &kn) in known.iter().enumerate() {
+        if j != i && !covers(kn, t) && !ok(j, t) {
+            t = boundary(kn, t, |k| ok(j, k));
+        }
+    }
+    t
+}
+
 /// The boundary between `good`, where `ok` holds, and `bad`, where it does
 /// not, to the bisections' relative precision: its `good` side.
-fn boundary(mut good: f64, mut bad: f64, ok: impl Fn(f64) -> bool) -> f64 {
-    while (bad - good).abs() > REL_TOL * good.abs().max(bad.abs()) {
+fn boundary(good: f64, bad: f64, ok: impl Fn(f64) -> bool) -> f64 {
+    bracket(good, bad, ok, REL_TOL).0
+}
+
+/// [`boundary`] to relative precision `tol`: `(good, bad)` sides.
+fn bracket(mut good: f64, mut bad: f64, ok: impl Fn(f64) -> bool, tol: f64) -> (f64, f64) {
+    while (bad - good).abs() > tol * good.abs().max(bad.abs()) {
         let mid = 0.5 * (good + bad);
         if ok(mid) {
             good = mid;
@@ -87,7 +145,7 @@ fn boundary(mut good: f64, mut bad: f64, ok: impl Fn(f64) -> bool) -> f64 {
             bad = mid;
         }
     }
-    good
+    (good, bad)
 }
 
 /// The largest `k = v / |omega|`, up to `cap`, for which one push of one
@@ -393,22 +451,33 @@ pub fn shortest_fence(
 /// [`shortest_fence`] of one motion, at push `k`.
 pub fn shortest_fence_of(c: &PushCase, pivot: Pivot, k: f64, floor: f64, cap: f64) -> Option<f64> {
     let mut best = floor.max(c.cfg.min_fence()).max(1e-9 * c.cfg.r_max);
-    for &th in &c.angles {
-        let ok = |l: f64| c.stable_at(&Rig { fence: l, pivot }, th, k);
-        if ok(best) {
-            continue;
-        }
-        if best >= cap {
-            return None;
-        }
-        let mut hi = (best * 2.0).min(cap);
-        while !ok(hi) {
-            if hi >= cap {
+    let ok_at = |j: usize, l: f64| c.stable_at(&Rig { fence: l, pivot }, c.angles[j], k);
+    // As in [`band_at`]: a coarse pass, then [`refine`]. Each angle holds on
+    // every fence from `known[j]` up.
+    let mut known = vec![best; c.angles.len()];
+    let mut last = None;
+    for j in 0..c.angles.len() {
+        let ok = |l: f64| ok_at(j, l);
+        if !ok(best) {
+            if best >= cap {
                 return None;
             }
-            hi = (hi * 2.0).min(cap);
+            let (mut bad, mut hi) = (best, (best * 2.0).min(cap));
+            while !ok(hi) {
+                if hi >= cap {
+                    return None;
+                }
+                bad = hi;
+                hi = (hi * 2.0).min(cap);
+            }
+            let (good, bad) = bracket(hi, bad, ok, COARSE_TOL);
+            best = good;
+            last = Some((j, bad));
         }
-        best = boundary(hi, best, ok);
+        known[j] = best;
+    }
+    if let Some((i, bad)) = last {
+        best = refine(&known, (i, best, bad), ok_at, |kn, t| kn <= t);
     }
     Some(best)
 }
