@@ -456,7 +456,7 @@ pub fn shortest_fence_of(c: &PushCase, pivot: Pivot, k: f64, floor: f64, cap: f6
     // every fence from `known[j]` up.
     let mut known = vec![best; c.angles.len()];
     let mut last = None;
-    for j in 0..c.angles.len() {
+    for (j, kn) in known.iter_mut().enumerate() {
         let ok = |l: f64| ok_at(j, l);
         if !ok(best) {
             if best >= cap {
@@ -474,7 +474,7 @@ pub fn shortest_fence_of(c: &PushCase, pivot: Pivot, k: f64, floor: f64, cap: f6
             best = good;
             last = Some((j, bad));
         }
-        known[j] = best;
+        *kn = best;
     }
     if let Some((i, bad)) = last {
         best = refine(&known, (i, best, bad), ok_at, |kn, t| kn <= t);
