@@ -74,7 +74,7 @@ fn band_at(
             return Err(i);
         }
         if hi > k_ref && !ok(hi) {
-            let (good, bad) = bracket(k_ref, hi, ok, COARSE_TOL);
+            let (good, bad) = gallop(hi, k_ref, ok);
             hi = good;
             top_bad = Some((i, bad));
         }
@@ -86,7 +86,7 @@ fn band_at(
                 ok(lo)
             };
             if !lo_ok {
-                let (good, bad) = bracket(k_ref, lo, ok, COARSE_TOL);
+                let (good, bad) = gallop(lo, k_ref, ok);
                 lo = good;
                 bottom_bad = Some((i, bad));
             }
@@ -127,6 +127,26 @@ fn refine(
         }
     }
     t
+}
+
+/// The boundary between `bad`, where `ok` fails, and `good`, where it
+/// holds, to [`COARSE_TOL`], searched from `bad`: the boundary is usually a
+/// hair past it (the last angle's), so the steps toward `good` start at
+/// [`COARSE_TOL`] of the way and double. `(good, bad)` sides.
+fn gallop(bad: f64, good: f64, ok: impl Fn(f64) -> bool) -> (f64, f64) {
+    let mut last_bad = bad;
+    let mut step = COARSE_TOL;
+    loop {
+        if step >= 0.5 {
+            return bracket(good, last_bad, ok, COARSE_TOL);
+        }
+        let x = bad + (good - bad) * step;
+        if ok(x) {
+            return bracket(x, last_bad, ok, COARSE_TOL);
+        }
+        last_bad = x;
+        step *= 2.0;
+    }
 }
 
 /// The boundary between `good`, where `ok` holds, and `bad`, where it does
@@ -462,7 +482,8 @@ pub fn shortest_fence_of(c: &PushCase, pivot: Pivot, k: f64, floor: f64, cap: f6
             if best >= cap {
                 return None;
             }
-            let (mut bad, mut hi) = (best, (best * 2.0).min(cap));
+            // The fence needed is usually a hair past the last angle's.
+            let (mut bad, mut hi) = (best, (best * (1.0 + COARSE_TOL)).min(cap));
             while !ok(hi) {
                 if hi >= cap {
                     return None;
