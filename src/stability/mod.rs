@@ -328,10 +328,18 @@ pub fn analyze(part: &Part, pf: &PushFunction, stages: &[PushStage], m: &Machine
     analyze_on(part, pf, stages, m, cores)
 }
 
-/// One (push, orientation) case of [`analyze_on`]: its report, the fence
-/// it needs at the machine's speed, and its motions for the group
+/// One (push, orientation) case of [`analyze_on`]: its report, what the
+/// shortest-fence search needs of it, and its motions for the group
 /// searches.
-type CaseResult = (CaseReport, Option<f64>, Vec<PushCase>);
+type CaseResult = (CaseReport, CaseFence, Vec<PushCase>);
+
+/// What the shortest-fence search needs of one case.
+struct CaseFence {
+    /// The part's width along the fence: it must fit on it.
+    width: f64,
+    /// Stable at the machine's speed (on the machine's fence).
+    at_machine: bool,
+}
 
 /// [`analyze`] on at most `threads` threads (the dashboard's background
 /// analysis takes one, leaving the rest to the screen).
@@ -406,7 +414,10 @@ pub fn analyze_with(
                 shortest_fence_of(c, m.pivot, k, width, CAP_RADII * r).map(|f| acc.max(f))
             })
         };
-        let fence = fence_at(k_machine);
+        let fence = CaseFence {
+            width,
+            at_machine: found.at_machine,
+        };
         let why = found.band.is_none().then(|| {
             let fix = why_unstable(cfg, &rig, fence_at(0.0), &part.units);
             // Each motion alone may have speeds, just not the same ones.
@@ -470,9 +481,25 @@ pub fn analyze_with(
     }
     done.sort_by_key(|d| d.0);
     let results: Vec<CaseResult> = done.into_iter().map(|d| d.1).collect();
-    let shortest = results
-        .iter()
-        .try_fold(0.0f64, |acc, (_, f, _)| f.map(|f| acc.max(f)));
+    // The shortest fence at the machine's speed, the most any case needs:
+    // case after case from the most demanding (the lowest top speed), so
+    // that most cases only confirm the fence so far. A case stable at the
+    // machine's speed is stable on every fence at least the machine's (a
+    // longer fence is stabler), so it cannot raise a fence that long.
+    let mut order: Vec<usize> = (0..results.len()).collect();
+    let top_of = |i: usize| results[i].0.band_k.map_or(0.0, |b| b[1]);
+    order.sort_by(|&a, &b| top_of(a).total_cmp(&top_of(b)).then(a.cmp(&b)));
+    let mut shortest = Some(0.0f64);
+    for &i in &order {
+        let Some(best) = shortest else { break };
+        let (_, f, cs) = &results[i];
+        if f.at_machine && best >= rig.fence {
+            continue;
+        }
+        shortest = cs.iter().try_fold(best, |acc, c| {
+            shortest_fence_of(c, m.pivot, k_machine, f.width.max(acc), CAP_RADII * r)
+        });
+    }
     // Each motion's (stage, report) for naming what binds.
     let mut owner: Vec<(usize, usize)> = Vec::new();
     let mut reports: Vec<CaseReport> = Vec::with_capacity(results.len());
