@@ -1,0 +1,25 @@
+#!/usr/bin/env python3
+"""Median wall time of whole onejoc processes, one binary or several side by
+side: tools/whole_process.py [-n RUNS] BIN [BIN...] -- ARGS...
+
+Each run is a plain blocking wait (subprocess with a timeout polls, which
+rounds times up by as much as 50 ms)."""
+import statistics
+import subprocess
+import sys
+import time
+
+args = sys.argv[1:]
+runs = 7
+if args[:1] == ["-n"]:
+    runs, args = int(args[1]), args[2:]
+split = args.index("--")
+bins, cmd = args[:split], args[split + 1:]
+for b in bins:
+    ts = []
+    for _ in range(runs):
+        t = time.perf_counter()
+        subprocess.run([b] + cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        ts.append(time.perf_counter() - t)
+    print(f"{b} {' '.join(cmd)}: median {statistics.median(ts):.3f} s "
+          f"(min {min(ts):.3f}, max {max(ts):.3f}, {runs} runs)")
