@@ -802,7 +802,11 @@ fn plan_reports_stable_pushes_and_the_top_belt_speed() {
     assert_eq!(st["stable"], false);
     let top = st["top_belt_speed"].as_f64().unwrap();
     assert!(top > 1.0 && top < 20.0, "{top}");
-    assert_eq!(st["stages"].as_array().unwrap().len(), 2);
+    // The two stages, then the final tilt (its return).
+    let stages = st["stages"].as_array().unwrap();
+    assert_eq!(stages.len(), 3);
+    assert_eq!(stages[2]["final_tilt"], true);
+    assert!(stages[..2].iter().all(|s| s.get("final_tilt").is_none()));
     // Each unstable orientation is a warning on its stage.
     let w = v["stages"][0]["warnings"].as_array().unwrap();
     assert!(
@@ -864,7 +868,8 @@ fn on_a_short_fence_plan_reports_the_slowest_stable_belt_speed_too() {
     assert!(0.0 < least && least < 2.0 && 2.0 < top, "{least} {top}");
     for s in st["stages"].as_array().unwrap() {
         assert!(s["least_belt_speed"].as_f64().unwrap() <= least + 1e-9);
-        assert!(s["top_belt_speed"].as_f64().unwrap() >= top - 1e-9);
+        // (`null`: unlimited, as the final tilt's return is.)
+        assert!(s["top_belt_speed"].as_f64().unwrap_or(f64::INFINITY) >= top - 1e-9);
     }
     // Inside the band every push is stable, on either side of it not.
     assert_eq!(plan(least * 1.01)["stable_push"]["stable"], true);

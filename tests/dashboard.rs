@@ -104,9 +104,10 @@ fn a_reload_runs_the_stable_push_analysis_again() {
     assert!(a.pushes.is_none(), "the old analysis is for the old part");
     settle(&mut a, fx);
     let rep = a.pushes.as_ref().expect("analysed again");
+    // Every stage, then the final tilt.
     assert_eq!(
         rep.stages.len(),
-        a.shown.as_ref().unwrap().trace.stages.len()
+        a.shown.as_ref().unwrap().trace.stages.len() + 1
     );
     // The new part's unstable pushes are marked again in the timeline.
     assert!(!rep.stable);

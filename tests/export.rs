@@ -190,7 +190,8 @@ fn the_stable_push_picture_shows_the_limiting_push() {
     };
     let strace = onejoc::plan::replay::replay_plan(&spf, &sp);
     let stages = onejoc::stability::PushStage::of_trace(&spf, &strace);
-    assert!(stages.is_empty());
+    // No push: only the final tilt, which has no push to picture.
+    assert!(stages.len() == 1 && stages[0].final_tilt);
     assert!(
         onejoc::stability::limiting_push(&sq, &spf, &stages, m, None, (20, 10), None).is_none()
     );

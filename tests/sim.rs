@@ -476,6 +476,7 @@ fn a_trial_with_a_moved_center_is_checked_on_its_own_part() {
                 stop: s.tilt.0.stop(),
                 push: s.push,
                 tilt: s.tilt.0.fence_angle(s.tilt.1),
+                final_tilt: false,
                 possible: (0..tpf.stable.len()).collect(),
             })
             .collect();

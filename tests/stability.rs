@@ -865,17 +865,24 @@ proptest::proptest! {
             ..Default::default()
         };
         let a = analyze(&part, &pf, &PushStage::of_plan(&pf, &p), &m);
-        proptest::prop_assert_eq!(a.stages.len(), p.stages.len());
+        // Every stage, then the final tilt.
+        proptest::prop_assert_eq!(a.stages.len(), p.stages.len() + 1);
+        proptest::prop_assert!(a.stages.last().is_some_and(|s| s.final_tilt));
         for s in &a.stages {
             for c in &s.cases {
                 if let Some(x) = c.leaves_at_deg {
                     proptest::prop_assert!(x.is_finite() && (0.0..=180.0).contains(&x));
                 }
+                // The return runs from the tilt to 0°.
+                if let Some(x) = c.return_leaves_at_deg {
+                    proptest::prop_assert!(x.abs() <= s.tilt_deg.abs() + 1e-9 && x * s.tilt_deg >= 0.0);
+                }
+                let held = c.leaves_at_deg.is_none() && c.return_leaves_at_deg.is_none();
                 if let Some(t) = c.top_belt_speed {
                     proptest::prop_assert!(t.is_finite() && t >= 0.0);
                     // Stable at the machine's speed means the top speed is
                     // not below it (within the bisection's precision).
-                    if c.leaves_at_deg.is_none() {
+                    if held {
                         proptest::prop_assert!(t >= belt * (1.0 - 1e-4), "{} < {}", t, belt);
                     }
                 }
@@ -884,7 +891,7 @@ proptest::proptest! {
                 let least = c.least_belt_speed;
                 proptest::prop_assert!(least.is_finite() && least >= 0.0);
                 let top = c.top_belt_speed.unwrap_or(f64::INFINITY);
-                if c.leaves_at_deg.is_none() {
+                if held {
                     proptest::prop_assert!(least <= belt * (1.0 + 1e-4));
                 } else {
                     let inside = least * (1.0 + 1e-4) < belt && belt < top * (1.0 - 1e-4);

@@ -554,7 +554,8 @@ fn the_stable_push_analysis_runs_in_the_background_for_each_plan() {
     let second = job(&fx, is_analysis).expect("a new request");
     a.update(second.run(&Cancel::default()));
     let rep = a.pushes.clone().unwrap();
-    assert_eq!(rep.stages.len(), stages(&a));
+    // Every stage, then the final tilt.
+    assert_eq!(rep.stages.len(), stages(&a) + 1);
     // The timeline marks each push the stop cannot hold, and the state
     // panel says so at that step.
     let push_step = a

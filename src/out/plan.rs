@@ -281,6 +281,10 @@ pub fn plan_report(
                 for (so, sr) in out.stages.iter_mut().zip(&st.stages) {
                     so.warnings.extend(stability_warnings(sr, &st, &part.units));
                 }
+                for sr in st.stages.iter().filter(|s| s.final_tilt) {
+                    out.final_warnings
+                        .extend(stability_warnings(sr, &st, &part.units));
+                }
                 out.stable_push = Some(st);
             }
         }
@@ -362,12 +366,19 @@ pub fn stability_warnings(
         .collect()
 }
 
-/// The stages (1-based) whose push is not stable at the machine's speeds.
+/// The stages (1-based, or "the final tilt") whose push or tilt return is
+/// not stable at the machine's speeds.
 pub fn unstable_stages(st: &crate::stability::PlanStability) -> Vec<String> {
     st.stages
         .iter()
         .filter(|x| !x.stable)
-        .map(|x| x.stage.to_string())
+        .map(|x| {
+            if x.final_tilt {
+                "the final tilt".to_string()
+            } else {
+                x.stage.to_string()
+            }
+        })
         .collect()
 }
 
@@ -525,6 +536,16 @@ pub fn plan_text(p: &PlanOut) -> String {
             u = p.units
         );
         for x in &st.stages {
+            if x.final_tilt {
+                let _ = writeln!(
+                    s,
+                    "  final tilt {:>10.3}°  {:<10}  top belt speed {} (its return)",
+                    x.tilt_deg,
+                    if x.stable { "stable" } else { "NOT stable" },
+                    speed_band(x.least_belt_speed, x.top_belt_speed, &p.units),
+                );
+                continue;
+            }
             let _ = writeln!(
                 s,
                 "  stage {:<3} push {:>8.3}°  {:<10}  top belt speed {}{}",
@@ -542,12 +563,19 @@ pub fn plan_text(p: &PlanOut) -> String {
             s,
             "  plan top belt speed: {}{}; shortest fence at {} {u}/s: {}",
             speed_band(st.least_belt_speed, st.top_belt_speed, &p.units),
-            st.limited_by.map_or(String::new(), |b| format!(
-                ", set by stage {}'s {} from {:.3}°",
-                b.stage,
-                b.motion.as_str(),
-                b.orientation_deg
-            )),
+            st.limited_by.map_or(String::new(), |b| if b.final_tilt {
+                format!(
+                    ", set by the final tilt's return from {:.3}°",
+                    b.orientation_deg
+                )
+            } else {
+                format!(
+                    ", set by stage {}'s {} from {:.3}°",
+                    b.stage,
+                    b.motion.as_str(),
+                    b.orientation_deg
+                )
+            }),
             st.belt_speed,
             st.shortest_fence
                 .map_or("none (slow the belt)".to_string(), |f| format!(

@@ -67,6 +67,12 @@ pub struct Program {
     pub stages: Vec<StageCmd>,
     /// The final tilt.
     pub final_tilt: (TiltDir, f64),
+    /// The orientations (stable edge indices) the part may be in at the
+    /// final tilt.
+    pub final_possible: Vec<usize>,
+    /// After [`Program::check_pushes`]: the final tilt's return limits, as
+    /// [`StageCmd::return_limits`].
+    pub final_return_limits: Vec<(usize, f64)>,
     /// The orientation it should end in, radians (modulo `period`).
     pub final_angle: f64,
     /// The symmetry period of the nominal part.
@@ -102,6 +108,8 @@ impl Program {
             fence,
             stages,
             final_tilt: trace.final_tilt,
+            final_possible: members(pf, &trace.final_set),
+            final_return_limits: Vec::new(),
             final_angle,
             period: pf.period(),
             push_check: None,
@@ -178,21 +186,21 @@ impl Program {
                     exit_angle(&cfg, &rig, reach, k).map(|a| (j, a))
                 })
                 .collect();
-            let from = s.tilt.0.fence_angle(s.tilt.1);
-            s.return_limits = s
-                .possible
-                .iter()
-                .filter_map(|&j| {
-                    let cfg = PushConfig::new(part, pf, pf.stable[j].edge, s.tilt.0.stop());
-                    crate::stability::PushCase::tilt_return(cfg, from, ratio)
-                        .exit(&rig, k)
-                        .map(|a| (j, a))
-                })
-                .collect();
+            s.return_limits = return_limits(part, pf, s.tilt, &s.possible, &rig, k, ratio);
         }
+        self.final_return_limits = return_limits(
+            part,
+            pf,
+            self.final_tilt,
+            &self.final_possible,
+            &rig,
+            k,
+            ratio,
+        );
     }
 
-    /// The push stages of the program, for the stable-push analysis.
+    /// The push stages of the program, then its final tilt, for the
+    /// stable-push analysis.
     pub fn push_stages(&self) -> Vec<crate::stability::PushStage> {
         self.stages
             .iter()
@@ -200,8 +208,37 @@ impl Program {
                 stop: c.tilt.0.stop(),
                 push: c.push,
                 tilt: c.tilt.0.fence_angle(c.tilt.1),
+                final_tilt: false,
                 possible: c.possible.clone(),
             })
+            .chain(std::iter::once(crate::stability::PushStage::final_of(
+                self.final_tilt.0,
+                self.final_tilt.1,
+                self.final_possible.clone(),
+            )))
             .collect()
     }
+}
+
+/// Where the fence's return from `tilt` leaves `V_stable` for each of the
+/// orientations `possible` (signed fence angle), at push `k`.
+fn return_limits(
+    part: &Part,
+    pf: &PushFunction,
+    (dir, phi): (TiltDir, f64),
+    possible: &[usize],
+    rig: &crate::stability::Rig,
+    k: f64,
+    ratio: f64,
+) -> Vec<(usize, f64)> {
+    use crate::mechanics::stable_push::PushConfig;
+    possible
+        .iter()
+        .filter_map(|&j| {
+            let cfg = PushConfig::new(part, pf, pf.stable[j].edge, dir.stop());
+            crate::stability::PushCase::tilt_return(cfg, dir.fence_angle(phi), ratio)
+                .exit(rig, k)
+                .map(|a| (j, a))
+        })
+        .collect()
 }

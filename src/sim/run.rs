@@ -48,25 +48,25 @@ fn push_leaves(
 }
 
 /// Where (signed fence angle, radians) the fence's return from tilt `phi`
-/// of stage `s` leaves `V_stable` with the part on stable edge `j`, if it
-/// does: from the stage's table for the commanded tilt on the nominal part
-/// and an expected orientation, else tested on this part and tilt.
+/// in the direction of `cmd` leaves `V_stable` with the part on stable edge
+/// `j`, if it does: from `table` (a stage's or the final tilt's return
+/// limits, for its `possible` orientations) for the commanded tilt on the
+/// nominal part, else tested on this part and tilt.
 fn return_leaves(
     part: &Part,
     pf: &PushFunction,
-    s: &StageCmd,
+    (cmd, table, possible): ((TiltDir, f64), &[(usize, f64)], &[usize]),
     c: &PushCheck,
     j: usize,
     phi: f64,
 ) -> Option<f64> {
     let nominal = (part.center - c.center).norm() <= 1e-9 * part.max_radius();
-    if nominal && (phi - s.tilt.1).abs() <= 1e-12 && s.possible.contains(&j) {
-        return s.return_limits.iter().find(|(jj, _)| *jj == j).map(|l| l.1);
+    if nominal && (phi - cmd.1).abs() <= 1e-12 && possible.contains(&j) {
+        return table.iter().find(|(jj, _)| *jj == j).map(|l| l.1);
     }
-    let stop = s.tilt.0.stop();
-    let cfg = crate::mechanics::stable_push::PushConfig::new(part, pf, pf.stable[j].edge, stop);
-    crate::stability::PushCase::tilt_return(cfg, s.tilt.0.fence_angle(phi), c.ratio)
-        .exit(&c.rig, c.k)
+    let cfg =
+        crate::mechanics::stable_push::PushConfig::new(part, pf, pf.stable[j].edge, cmd.0.stop());
+    crate::stability::PushCase::tilt_return(cfg, cmd.0.fence_angle(phi), c.ratio).exit(&c.rig, c.k)
 }
 
 /// The run's state as it goes: the clock, where the part is, what it has
@@ -179,6 +179,40 @@ impl Runner<'_> {
     }
 }
 
+impl Runner<'_> {
+    /// The check of the fence's return from the tilt `phi` just run (part
+    /// on edge `j` at the stop), under `prog`'s push check: notes it when it
+    /// leaves `V_stable`, or, strict, the failure and its time.
+    fn tilt_return(
+        &mut self,
+        prog: &Program,
+        table: ((TiltDir, f64), &[(usize, f64)], &[usize]),
+        j: usize,
+        phi: f64,
+        name: &str,
+    ) -> Option<(Failure, f64)> {
+        let c = prog.push_check?;
+        let lim = return_leaves(self.part, self.pf, table, &c, j, phi)?;
+        let at = self.t - lim.abs() / rad(self.m.tilt_speed_deg);
+        let what = format!(
+            "{name}: the fence's return from the tilt leaves V_stable at {:.2}°",
+            deg(lim)
+        );
+        if c.strict {
+            self.ev(at, format!("{what}: the stop cannot hold the part"));
+            return Some((Failure::UnstablePush, at));
+        }
+        if !self.unguaranteed {
+            self.ev(
+                at,
+                format!("{what}: not guaranteed for every pressure distribution"),
+            );
+        }
+        self.unguaranteed = true;
+        None
+    }
+}
+
 /// Run `prog` on the part whose true push function is `pf` (its center may
 /// differ from the one the plan was made for), from `start`, under the
 /// fence's program: every step lasts what the program gives it, and the
@@ -270,27 +304,9 @@ pub fn run(
             }
         }
         // The fence's return from the tilt, the part at the stop.
-        let returned = prog
-            .push_check
-            .and_then(|c| return_leaves(part, pf, s, &c, j, phi).map(|lim| (lim, c.strict)));
-        if let Some((lim, strict)) = returned {
-            let at = r.t - lim.abs() / rad(m.tilt_speed_deg);
-            let what = format!(
-                "stage {}: the fence's return from the tilt leaves V_stable at {:.2}°",
-                k + 1,
-                deg(lim)
-            );
-            if strict {
-                r.ev(at, format!("{what}: the stop cannot hold the part"));
-                return r.done(Some(Failure::UnstablePush), None, at);
-            }
-            if !r.unguaranteed {
-                r.ev(
-                    at,
-                    format!("{what}: not guaranteed for every pressure distribution"),
-                );
-            }
-            r.unguaranteed = true;
+        let table = (s.tilt, &s.return_limits[..], &s.possible[..]);
+        if let Some((f, at)) = r.tilt_return(prog, table, j, phi, &format!("stage {}", k + 1)) {
+            return r.done(Some(f), None, at);
         }
         r.ev(
             r.t,
@@ -398,6 +414,14 @@ pub fn run(
     let phi = prog.final_tilt.1 + draw(noise.tilt_sd);
     if let Err((f, at)) = r.tilt(prog.final_tilt.0, phi, j, x) {
         r.ev(at, format!("final tilt of {:.2}° is too steep", deg(phi)));
+        return r.done(Some(f), None, at);
+    }
+    let table = (
+        prog.final_tilt,
+        &prog.final_return_limits[..],
+        &prog.final_possible[..],
+    );
+    if let Some((f, at)) = r.tilt_return(prog, table, j, phi, "final tilt") {
         return r.done(Some(f), None, at);
     }
     let fin = pf.stable[j].angle;

@@ -57,7 +57,7 @@ use crate::angle::rad;
 use crate::machine::Machine;
 use crate::mechanics::PushFunction;
 use crate::mechanics::stable_push::PushConfig;
-use crate::mechanics::tilt::Stop;
+use crate::mechanics::tilt::{Stop, TiltDir};
 use crate::part::Part;
 
 /// One push of a plan: the stop the part is at, the push, and the
@@ -72,6 +72,9 @@ pub struct PushStage {
     /// (radians; CW, negative, for the right stop; 0 for no tilt): the
     /// fence returns from it to 0° with the part at the stop.
     pub tilt: f64,
+    /// The plan's final tilt, after its last stage: no push (`push` is 0),
+    /// only the fence's return holds the part.
+    pub final_tilt: bool,
     /// Possible orientations (indices into the push function's stable
     /// edges, every member of every possible class).
     pub possible: Vec<usize>,
@@ -80,8 +83,9 @@ pub struct PushStage {
 impl PushStage {
     /// The push stages of a plan as replayed on a part (a fresh plan or a
     /// saved one): its commanded pushes, from the orientations the replay
-    /// says are possible.
+    /// says are possible, then its final tilt.
     pub fn of_trace(pf: &PushFunction, trace: &crate::plan::replay::Trace) -> Vec<PushStage> {
+        let (dir, phi) = trace.final_tilt;
         trace
             .stages
             .iter()
@@ -89,12 +93,18 @@ impl PushStage {
                 stop: s.command.tilt.stop(),
                 push: s.command.push,
                 tilt: s.command.tilt.fence_angle(s.command.tilt_angle),
+                final_tilt: false,
                 possible: crate::plan::members(pf, &s.before),
             })
+            .chain(std::iter::once(PushStage::final_of(
+                dir,
+                phi,
+                crate::plan::members(pf, &trace.final_set),
+            )))
             .collect()
     }
 
-    /// The push stages of a plan.
+    /// The push stages of a plan, then its final tilt.
     pub fn of_plan(pf: &PushFunction, plan: &crate::plan::Plan) -> Vec<PushStage> {
         plan.stages
             .iter()
@@ -102,9 +112,26 @@ impl PushStage {
                 stop: s.tilt.stop(),
                 push: s.push,
                 tilt: s.tilt.fence_angle(s.tilt_angle),
+                final_tilt: false,
                 possible: crate::plan::members(pf, &s.before),
             })
+            .chain(std::iter::once(PushStage::final_of(
+                plan.final_tilt,
+                plan.final_tilt_angle,
+                crate::plan::members(pf, &[plan.final_stable]),
+            )))
             .collect()
+    }
+
+    /// The final tilt `phi` in direction `dir` from orientations `possible`.
+    pub fn final_of(dir: TiltDir, phi: f64, possible: Vec<usize>) -> PushStage {
+        PushStage {
+            stop: dir.stop(),
+            push: 0.0,
+            tilt: dir.fence_angle(phi),
+            final_tilt: true,
+            possible,
+        }
     }
 }
 
@@ -173,8 +200,11 @@ pub fn why_unstable(cfg: &PushConfig, rig: &Rig, fence: Option<f64>, units: &str
 /// One push of a plan.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StageReport {
-    /// 1-based stage number.
+    /// 1-based stage number (the final tilt: one past the last stage).
     pub stage: usize,
+    /// The plan's final tilt: no push, only the return from the tilt.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub final_tilt: bool,
     /// Push, degrees.
     pub push_deg: f64,
     /// The fence's signed angle at the end of the stage's tilt, degrees:
@@ -233,8 +263,11 @@ pub struct PlanStability {
 /// The (stage, orientation, motion) whose limit is a band's top.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Binding {
-    /// 1-based stage number.
+    /// 1-based stage number (one past the last stage: the final tilt).
     pub stage: usize,
+    /// It is the final tilt's return.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub final_tilt: bool,
     /// Orientation (stable edge's angle), degrees.
     pub orientation_deg: f64,
     /// The push or the tilt's return.
@@ -245,6 +278,9 @@ pub struct Binding {
 /// stage: the push, then the tilt's return when the stage tilts.
 /// `ratio` is push speed / tilt speed (the return's `k` per the push's).
 pub fn motions(cfg: PushConfig, st: &PushStage, ratio: f64) -> Vec<PushCase> {
+    if st.final_tilt {
+        return vec![PushCase::tilt_return(cfg, st.tilt, ratio)];
+    }
     let ret = (st.tilt != 0.0).then(|| PushCase::tilt_return(cfg.clone(), st.tilt, ratio));
     std::iter::once(PushCase::new(cfg, st.push))
         .chain(ret)
@@ -514,6 +550,7 @@ pub fn analyze_with(
             let (stage, n) = owner[offset + b];
             Binding {
                 stage: stage + 1,
+                final_tilt: stages[stage].final_tilt,
                 orientation_deg: reports[n].orientation_deg,
                 motion: cases[offset + b].motion,
             }
@@ -554,6 +591,7 @@ pub fn analyze_with(
             let named = |r: &CaseReport| {
                 Some(Binding {
                     stage: i + 1,
+                    final_tilt: st.final_tilt,
                     orientation_deg: r.orientation_deg,
                     motion: r.limited_by?,
                 })
@@ -572,6 +610,7 @@ pub fn analyze_with(
             let return_stable = rs.iter().all(|c| c.return_leaves_at_deg.is_none());
             let rep = StageReport {
                 stage: i + 1,
+                final_tilt: st.final_tilt,
                 push_deg: crate::angle::out_deg_signed(st.push),
                 tilt_deg: crate::angle::out_deg_signed(st.tilt),
                 stable: push_stable && return_stable,

@@ -227,9 +227,11 @@ pub fn limiting_push(
 ) -> Option<LimitingPush> {
     let rig = Rig::of(m, part);
     let omega = rad(m.push_speed_deg);
+    // (The final tilt has no push to picture.)
     let mut cases = stages
         .iter()
         .enumerate()
+        .filter(|(_, st)| !st.final_tilt)
         .flat_map(|(i, st)| st.possible.iter().map(move |&j| (i, j)));
     let first = cases.clone().next()?;
     let (i, j) = top

@@ -489,7 +489,8 @@ impl App {
         self.shown = Some(shown);
         // A trial on screen is run again on the new plan.
         let mut fx = self.trial_job();
-        if stages.is_empty() {
+        // A plan without pushes has no stable-push report (as in `plan`).
+        if stages.iter().all(|s| s.final_tilt) {
             return fx;
         }
         fx.push(Effect::Spawn(Job::Analysis(Box::new(AnalysisJob {
@@ -655,6 +656,7 @@ impl App {
                 stop: st.command.tilt.stop(),
                 push: st.command.push,
                 tilt: st.command.tilt.fence_angle(st.command.tilt_angle),
+                final_tilt: false,
                 possible: possible.clone(),
             },
             stable: possible[case],
@@ -1168,9 +1170,21 @@ impl App {
                         .pushes
                         .as_ref()
                         .and_then(|p| p.stages.get(n - 1))
-                        .is_some_and(|r| !r.stable) =>
+                        .is_some_and(|r| !r.push_stable) =>
             {
                 Some(format!("stage {n}: the push is not stable"))
+            }
+            (StepKind::Tilt, Some(_))
+                if b.unstable_push
+                    && self
+                        .pushes
+                        .as_ref()
+                        .and_then(|p| p.stages.get(n - 1))
+                        .is_some_and(|r| !r.return_stable) =>
+            {
+                Some(format!(
+                    "stage {n}: the fence's return from the tilt is not stable"
+                ))
             }
             (StepKind::Tilt, Some(s)) => {
                 let m = b.tilt_margin?;
