@@ -47,6 +47,10 @@ fn push_leaves(
     crate::stability::exit_angle(&cfg, &c.rig, alpha, c.k)
 }
 
+/// A tilt's return limits as [`Program::check_pushes`] tabled them: the
+/// commanded tilt, the limits, the orientations they cover.
+type ReturnTable<'a> = ((TiltDir, f64), &'a [(usize, f64)], &'a [usize]);
+
 /// Where (signed fence angle, radians) the fence's return from tilt `phi`
 /// in the direction of `cmd` leaves `V_stable` with the part on stable edge
 /// `j`, if it does: from `table` (a stage's or the final tilt's return
@@ -55,7 +59,7 @@ fn push_leaves(
 fn return_leaves(
     part: &Part,
     pf: &PushFunction,
-    (cmd, table, possible): ((TiltDir, f64), &[(usize, f64)], &[usize]),
+    (cmd, table, possible): ReturnTable<'_>,
     c: &PushCheck,
     j: usize,
     phi: f64,
@@ -186,7 +190,7 @@ impl Runner<'_> {
     fn tilt_return(
         &mut self,
         prog: &Program,
-        table: ((TiltDir, f64), &[(usize, f64)], &[usize]),
+        table: ReturnTable<'_>,
         j: usize,
         phi: f64,
         name: &str,
