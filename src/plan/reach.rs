@@ -235,7 +235,10 @@ fn landing_with(
     let pts: Vec<Vector2<f64>> = pf.hull.iter().map(|p| rot * (p - pf.center)).collect();
     let theta = s - alpha;
     let soft = pf.divergent_clearance(theta).min(rad(SOFT_LANDING_DEG));
-    let miss = return_meets(fence, center0, &pts, r, alpha, tol, soft, skip);
+    // The hull's reach toward the fence's line at fence angle `a`: its
+    // support in the part's orientation relative to the fence then.
+    let depth = |a: f64| pf.radius(s - alpha + a);
+    let miss = return_meets(fence, center0, &pts, (r, &depth), alpha, tol, soft, skip);
     let (lo, hi) = catch_extent(pf, polar, theta);
     let xl = center0.x;
     let extent = (xl + lo, xl + hi);
@@ -277,7 +280,7 @@ fn return_meets(
     fence: &Fence,
     center0: Point2<f64>,
     pts: &[Vector2<f64>],
-    r: f64,
+    (r, depth): (f64, &dyn Fn(f64) -> f64),
     alpha: f64,
     tol: f64,
     soft: f64,
@@ -328,6 +331,15 @@ fn return_meets(
                 0
             };
             k += 1 + ahead;
+            continue;
+        }
+        // The hull's lowest point over the fence's line, from its support
+        // function: clear of the line (with a margin for the rounding
+        // between the two ways of computing it), the hull's points would
+        // say the same (a test compares them).
+        if wc - depth(a) > tol + 1e-9 * r {
+            above = true;
+            k += 1;
             continue;
         }
         // The hull in the fence's frame: the part meets the fence when the
@@ -704,6 +716,43 @@ mod tests {
     use super::*;
     use crate::part::Part;
     use crate::part::samples::jittered_ngon;
+
+    #[test]
+    fn the_support_function_is_the_hulls_lowest_point_over_the_fence() {
+        // What `return_meets` reads from `depth`: the least height of the
+        // hull's points (as `landing_with` turns them) over the fence's
+        // line at each fence angle on the way back.
+        let mut n = 0;
+        for seed in 0..30u64 {
+            let v = jittered_ngon(3 + seed as usize % 9, 30.0, 0.8, seed);
+            let Ok(part) = Part::new("p", &v, None) else {
+                continue;
+            };
+            let pf = PushFunction::from_part(&part).unwrap();
+            let r = max_radius(&pf);
+            for j in 0..pf.stable.len() {
+                let s = pf.stable[j].angle;
+                for i in 0..19 {
+                    let alpha = rad(-171.0 + 19.0 * i as f64);
+                    let rot = Rotation2::new(alpha - FRAC_PI_2 - s);
+                    let pts: Vec<Vector2<f64>> =
+                        pf.hull.iter().map(|p| rot * (p - pf.center)).collect();
+                    for t in 0..=10 {
+                        let a = alpha * (1.0 - t as f64 / 10.0);
+                        let (sn, cs) = a.sin_cos();
+                        let lowest = pts
+                            .iter()
+                            .map(|p| -p.x * sn + p.y * cs)
+                            .fold(f64::INFINITY, f64::min);
+                        let depth = pf.radius(s - alpha + a);
+                        assert!((lowest + depth).abs() < 1e-9 * r, "{lowest} vs {depth}");
+                        n += 1;
+                    }
+                }
+            }
+        }
+        assert!(n > 1000);
+    }
 
     #[test]
     fn skipping_steps_of_the_return_changes_no_landing() {
