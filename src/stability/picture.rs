@@ -3,7 +3,7 @@
 
 use nalgebra::Point2;
 
-use super::band::{PushCase, stable_band};
+use super::band::stable_band;
 use super::rig::{Rig, curve, exit_angle};
 use super::{CAP_RADII, PushStage, speeds};
 use crate::angle::rad;
@@ -13,7 +13,7 @@ use crate::mechanics::stable_push::PushConfig;
 use crate::part::Part;
 
 /// `V_stable` sampled on a grid, for pictures: each cell `0` (not stable),
-/// `1` (stable by the exact test only) or `2` (stable by the conservative
+/// `1` (stable by the strict test only) or `2` (stable by the conservative
 /// test too).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RegionMap {
@@ -81,7 +81,7 @@ pub fn region_map(
             let q = m.at(i, j);
             let v = if cfg.conservative(q, sigma) {
                 2
-            } else if cfg.exact(q, sigma) {
+            } else if cfg.stable(q, sigma) {
                 1
             } else {
                 0
@@ -110,13 +110,21 @@ pub struct PushPicture {
     pub sigma: f64,
     /// The rotation-center curve: `(fence angle, center, stable?)`.
     pub curve: Vec<(f64, Point2<f64>, bool)>,
+    /// The same for the fence's return from the stage's tilt (at the tilt
+    /// speed, negative angles at the right stop), from the tilt to 0°;
+    /// empty for a stage without one.
+    pub return_curve: Vec<(f64, Point2<f64>, bool)>,
+    /// Where the return leaves `V_stable` (signed fence angle, radians), if
+    /// it does.
+    pub return_exit: Option<f64>,
     /// Where the pivot touches the fence at 0° (the fence's middle).
     pub pivot: Point2<f64>,
     /// Where the fence's far end is.
     pub fence_end: Point2<f64>,
     /// Where the push leaves `V_stable` (radians), if it does.
     pub exit: Option<f64>,
-    /// Top belt speed of this push and orientation (as in [`CaseReport`]).
+    /// Top belt speed of this push and orientation, with its tilt's return
+    /// (as in [`CaseReport`]).
     pub top_belt_speed: Option<f64>,
     /// The slowest belt speed of its band (as in [`CaseReport`]).
     pub least_belt_speed: f64,
@@ -146,9 +154,20 @@ pub fn push_picture(
     let fence_end = Point2::new(cfg.stop_x - rig.fence, 0.0);
     let exit = exit_angle(&cfg, &rig, stage.push, k);
     let cap = CAP_RADII * part.max_radius();
-    let case = [PushCase::new(cfg, stage.push)];
-    let (least, top) = speeds(stable_band(&case, &rig, k, None, cap), omega, cap);
-    let [PushCase { cfg, .. }] = case;
+    // The band over the push and the return, as the analysis has it.
+    let cases = super::motions(cfg.clone(), stage, super::return_ratio(m));
+    let (least, top) = speeds(stable_band(&cases, &rig, k, None, cap), omega, cap);
+    let ret = cases.iter().find(|c| c.motion == super::Motion::TiltReturn);
+    let return_curve = ret.map_or(Vec::new(), |c| {
+        c.angles()
+            .iter()
+            .map(|&th| {
+                let (q, sigma) = c.center(&rig, th, k);
+                (th, q, c.cfg.stable(q, sigma))
+            })
+            .collect()
+    });
+    let return_exit = ret.and_then(|c| c.exit(&rig, k));
     // Frame: the part, the curve, the pivot.
     let pts = cfg
         .hull
@@ -182,6 +201,8 @@ pub fn push_picture(
         least_belt_speed: least,
         map,
         cfg,
+        return_curve,
+        return_exit,
     }
 }
 

@@ -13,7 +13,7 @@ use crate::stability::LimitingPush;
 
 /// The stable push that limits the plan's belt speed, after the paper's
 /// Figures 8-10: the part at its stop in the fence's frame, `V_stable`
-/// around it (light: the exact test; dark: the conservative one too), the
+/// around it (light: the strict test; dark: the conservative one too), the
 /// pivot, and the rotation centers of the push with the belt stopped, at
 /// the top belt speed and at the machine's speed (dashed red where they
 /// leave `V_stable`).
@@ -41,7 +41,7 @@ pub fn stable_push_svg(part: &Part, lim: &LimitingPush, m: &Machine) -> String {
     );
     let _ = writeln!(
         s,
-        "<text x=\"10\" y=\"40\">V_stable (light: exact test; dark: conservative too) and the rotation centers over the belt</text>"
+        "<text x=\"10\" y=\"40\">V_stable (light: strict test; dark: conservative too) and the rotation centers over the belt</text>"
     );
     // V_stable: one rectangle per run of like cells in a row.
     let (cw, ch) = (pw / map.nx as f64, ph / map.ny as f64);

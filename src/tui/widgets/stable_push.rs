@@ -46,10 +46,13 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
         case + 1,
         n_cases
     );
-    let verdict = match pic.exit {
+    let mut verdict = match pic.exit {
         None => "stable".to_string(),
         Some(a) => format!("leaves at {:.1}°", deg(a)),
     };
+    if let Some(a) = pic.return_exit {
+        verdict.push_str(&format!(", return leaves at {:.1}°", deg(a)));
+    }
     let top = crate::out::speed_band(pic.least_belt_speed, pic.top_belt_speed, units);
     let footer = format!(
         " {} {units}/s: {verdict} · top {top} ",
@@ -125,6 +128,12 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
                 }
             }
             ctx.print(c.center.x, c.center.y, TextLine::styled("+", theme.fg()));
+            // The return from the tilt (its own speed: farther out), dim
+            // where it holds.
+            for w in pic.return_curve.windows(2) {
+                let col = if w[0].2 && w[1].2 { theme.dim() } else { bad_c };
+                ctx.draw(&Line::new(w[0].1.x, w[0].1.y, w[1].1.x, w[1].1.y, col));
+            }
             // The rotation-center curve: in V_stable, then out of it.
             for w in pic.curve.windows(2) {
                 let col = if w[0].2 && w[1].2 { good_c } else { bad_c };
@@ -152,8 +161,9 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
             let legend = TextLine::from(vec![
                 Span::styled("⣿ V_stable ", Style::default().fg(exact_c)),
                 Span::styled("⣿ conservative ", Style::default().fg(cons_c)),
-                Span::styled("─ centers ", Style::default().fg(good_c)),
-                Span::styled("× leaves", Style::default().fg(bad_c)),
+                Span::styled("─ push ", Style::default().fg(good_c)),
+                Span::styled("× leaves ", Style::default().fg(bad_c)),
+                Span::styled("─ return", Style::default().fg(theme.dim())),
             ]);
             ctx.print(x0 + 0.01 * (x1 - x0), y1 - 0.02 * (y1 - y0), legend);
         });
