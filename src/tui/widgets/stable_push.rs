@@ -46,18 +46,21 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
         case + 1,
         n_cases
     );
-    let mut verdict = match pic.exit {
-        None => "stable".to_string(),
-        Some(a) => format!("leaves at {:.1}°", deg(a)),
+    let verdict = match (pic.exit, pic.return_exit) {
+        (None, None) => "stable".to_string(),
+        (Some(a), None) => format!("leaves at {:.1}°", deg(a)),
+        (None, Some(r)) => format!("the return leaves at {:.1}°", deg(r)),
+        (Some(a), Some(r)) => format!("leaves at {:.1}°, return at {:.1}°", deg(a), deg(r)),
     };
-    if let Some(a) = pic.return_exit {
-        verdict.push_str(&format!(", return leaves at {:.1}°", deg(a)));
-    }
     let top = crate::out::speed_band(pic.least_belt_speed, pic.top_belt_speed, units);
-    let footer = format!(
+    let mut footer = format!(
         " {} {units}/s: {verdict} · top {top} ",
         app.opts.machine.belt_speed
     );
+    // A narrow panel keeps the verdict and the top speed.
+    if footer.chars().count() + 2 > area.width as usize {
+        footer = format!(" {verdict} · top {top} ");
+    }
     let m = &pic.map;
     // Keep proportions (a cell is about twice as tall as wide); the map is
     // framed for this panel already, unless the size changed since.
