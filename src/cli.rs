@@ -115,6 +115,42 @@ pub enum Command {
         #[arg(long)]
         force: bool,
     },
+    /// Design the machine: search fence lengths, pivots and push speeds for
+    /// the designs that feed every given part (each its own plan, every
+    /// push and tilt return stable for every pressure distribution) at the
+    /// fastest belt that allows, and print the Pareto front of parts per
+    /// minute against fence length. The tilt speed and the planner's
+    /// options come from the usual flags.
+    Design {
+        /// Part files (TOML); one machine serves them all.
+        #[arg(required = true)]
+        parts: Vec<PathBuf>,
+        #[command(flatten)]
+        opts: PlanArgs,
+        /// The longest fence to consider, mm [default: 16 times the
+        /// largest part radius].
+        #[arg(long, value_name = "MM")]
+        fence_max: Option<f64>,
+        /// How many fence lengths to try (geometric steps from 2.5 part
+        /// radii to --fence-max).
+        #[arg(long, value_name = "N", default_value_t = 6)]
+        fences: usize,
+        /// Which pivots to try: a fixed joint, rolling pivots of a quarter
+        /// and half the largest part radius, or both kinds.
+        #[arg(long, value_enum, default_value_t = PivotChoice::Both)]
+        pivot: PivotChoice,
+        /// The fastest push to consider, °/s (the search tries it and half
+        /// of it).
+        #[arg(long, value_name = "DEG_S", default_value_t = 60.0)]
+        push_speed_max: f64,
+        /// The fastest belt to consider, mm/s.
+        #[arg(long, value_name = "MM_S", default_value_t = 200.0)]
+        belt_max: f64,
+        /// Print one JSON object: the front, and the designs rejected with
+        /// why.
+        #[arg(long)]
+        json: bool,
+    },
     /// Run a plan many times from random starts: in the planner's own
     /// (kinematic) model, or with rigid-body physics (--model physics).
     Simulate {
@@ -297,6 +333,17 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+/// The pivots `design` tries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PivotChoice {
+    /// A fixed joint at the fence's middle.
+    Fixed,
+    /// Rolling pivots.
+    Rolling,
+    /// Both.
+    Both,
 }
 
 /// How much of the analysis `batch` runs.

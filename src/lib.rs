@@ -5,6 +5,7 @@
 //! [`mechanics::PushFunction`] -> plan -> frame.
 
 pub mod angle;
+pub mod design;
 pub mod diag;
 pub mod files;
 pub mod geom;

@@ -25,7 +25,7 @@ use onejoc::tui::theme::Palette;
 
 mod cli;
 
-use cli::{AnalysisArg, Cli, Command, PlanArgs, PlannerArg};
+use cli::{AnalysisArg, Cli, Command, PivotChoice, PlanArgs, PlannerArg};
 
 /// Write to stderr; a closed stderr is not worth a panic.
 fn err_out(s: &str) {
@@ -313,6 +313,87 @@ fn batch_row(path: &Path, args: &PlanArgs, analysis: out::plan::Analysis) -> out
     let (rep, _) = out::plan::planned(&part, &pf, &opts, &outcome, analysis);
     let vertices = part.outline.len() + part.holes.iter().map(Vec::len).sum::<usize>();
     Row::of(&file, vertices, &rep, ms(t))
+}
+
+/// What `onejoc design` was asked.
+struct DesignAsk {
+    fence_max: Option<f64>,
+    fences: usize,
+    pivot: PivotChoice,
+    push_speed_max: f64,
+    belt_max: f64,
+}
+
+fn design_cmd(
+    paths: &[PathBuf],
+    args: &PlanArgs,
+    ask: DesignAsk,
+    json: bool,
+) -> Result<ExitCode, Failure> {
+    use onejoc::design::{grid, pareto_front, search};
+    use onejoc::machine::Pivot;
+    let mut parts = Vec::with_capacity(paths.len());
+    for p in paths {
+        let part = load_part(p)?;
+        let pf = push_function(&part, p)?;
+        parts.push((part, pf));
+    }
+    let r = parts
+        .iter()
+        .map(|(p, _)| p.max_radius())
+        .fold(0.0, f64::max);
+    let positive = |name: &str, v: f64| {
+        if v.is_finite() && v > 0.0 {
+            Ok(v)
+        } else {
+            Err(msg(format!("--{name} {v}: give a positive number")))
+        }
+    };
+    let fence_min = 2.5 * r;
+    let fence_max = positive("fence-max", ask.fence_max.unwrap_or(16.0 * r))?;
+    if fence_max < fence_min {
+        return Err(msg(format!(
+            "--fence-max {fence_max}: the parts need at least {fence_min:.1} mm (2.5 times the largest radius)"
+        )));
+    }
+    if ask.fences == 0 || ask.fences > 50 {
+        return Err(msg(format!("--fences {}: give 1 to 50", ask.fences)));
+    }
+    let push_max = positive("push-speed-max", ask.push_speed_max)?;
+    onejoc::limits::PUSH_SPEED.check(push_max).map_err(|e| {
+        msg(e
+            .to_string()
+            .replacen("--push-speed", "--push-speed-max", 1))
+    })?;
+    let belt_max = positive("belt-max", ask.belt_max)?;
+    onejoc::limits::BELT_SPEED
+        .check(belt_max)
+        .map_err(|e| msg(e.to_string().replacen("--belt-speed", "--belt-max", 1)))?;
+    let rolling = [0.25 * r, 0.5 * r].map(|radius| Pivot::Rolling { radius });
+    let pivots: Vec<Pivot> = match ask.pivot {
+        PivotChoice::Fixed => vec![Pivot::Fixed],
+        PivotChoice::Rolling => rolling.to_vec(),
+        PivotChoice::Both => std::iter::once(Pivot::Fixed).chain(rolling).collect(),
+    };
+    let designs = grid(
+        (fence_min, fence_max, ask.fences),
+        &pivots,
+        &[push_max / 2.0, push_max],
+    );
+    let base = args.options_for(&parts[0].0);
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let (ok, rejected) = search(&parts, &base, &designs, belt_max, cores);
+    let front = pareto_front(&ok);
+    out(&if json {
+        out::design::json(&front, &rejected, designs.len())
+    } else {
+        out::design::text(&parts, &front, &rejected, designs.len())
+    })?;
+    Ok(if front.is_empty() {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
 }
 
 fn batch_cmd(
@@ -841,6 +922,27 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
             json,
             force,
         }) => batch_cmd(&parts, &opts, jobs, analysis, csv.as_deref(), json, force),
+        Some(Command::Design {
+            parts,
+            opts,
+            fence_max,
+            fences,
+            pivot,
+            push_speed_max,
+            belt_max,
+            json,
+        }) => design_cmd(
+            &parts,
+            &opts,
+            DesignAsk {
+                fence_max,
+                fences,
+                pivot,
+                push_speed_max,
+                belt_max,
+            },
+            json,
+        ),
         Some(Command::Import {
             file,
             list,

@@ -1383,3 +1383,74 @@ fn a_part_round_within_its_tolerance_has_nothing_to_orient() {
 fn text_of(c: &mut Command) -> String {
     String::from_utf8(stdout_of(c.output().unwrap())).unwrap()
 }
+
+#[test]
+fn design_reports_the_front_and_refuses_bad_values() {
+    // The front, as text and JSON: every design on it feeds the part at a
+    // belt its plan is stable at.
+    let out = onejoc()
+        .args([
+            "design",
+            "parts/right_triangle.toml",
+            "--fences",
+            "3",
+            "--pivot",
+            "fixed",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("on the front") && text.contains("parts/min"),
+        "{text}"
+    );
+    let out = onejoc()
+        .args([
+            "design",
+            "parts/right_triangle.toml",
+            "--fences",
+            "3",
+            "--pivot",
+            "fixed",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["evaluated"], 6);
+    let front = v["front"].as_array().unwrap();
+    assert!(!front.is_empty());
+    for d in front {
+        assert!(d["machine"]["belt_speed"].as_f64().unwrap() > 0.0);
+        assert!(d["parts_per_minute"].as_f64().unwrap() > 0.0);
+    }
+    // Bad values: a clear message and a plain failure, never a panic.
+    for bad in [
+        &["--fence-max", "-1"][..],
+        &["--fence-max", "10"][..],
+        &["--fences", "0"][..],
+        &["--push-speed-max", "nan"][..],
+        &["--belt-max", "1e400"][..],
+    ] {
+        let out = onejoc()
+            .args(["design", "parts/right_triangle.toml"])
+            .args(bad)
+            .output()
+            .unwrap();
+        assert_ne!(out.status.code(), Some(101), "{bad:?}");
+        assert!(!out.status.success(), "{bad:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("--"), "{bad:?}: {err}");
+    }
+    let out = onejoc()
+        .args(["design", "parts/right_triangle.toml", "no/such/part.toml"])
+        .output()
+        .unwrap();
+    assert_ne!(out.status.code(), Some(101));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no/such/part.toml"));
+}

@@ -5,6 +5,7 @@
 pub mod analyze;
 pub mod batch;
 pub mod check;
+pub mod design;
 pub mod export;
 pub mod import;
 pub mod plan;

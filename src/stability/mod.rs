@@ -425,14 +425,14 @@ pub fn analyze_with(
         .flat_map(|(i, st)| st.possible.iter().map(move |&j| (i, j)))
         .collect();
     let ratio = return_ratio(m);
-    // One case: (report, the fence it needs at the machine's speed).
+    // One case: its report, what the fence search needs, its motions.
     let one = |&(i, j): &(usize, usize)| -> CaseResult {
         let st = &stages[i];
         let cfg = PushConfig::new(part, pf, pf.stable[j].edge, st.stop);
         let cases = motions(cfg, st, ratio);
         let found = stable_band_and_machine(&cases, &rig, k_machine, None, k_cap);
-        let exit = |m: Motion| {
-            let c = cases.iter().find(|c| c.motion == m)?;
+        let exit = |which: Motion| {
+            let c = cases.iter().find(|c| c.motion == which)?;
             if found.at_machine {
                 None
             } else {

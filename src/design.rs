@@ -1,0 +1,377 @@
+//! Designing the machine (the paper's closing question of its stable-push
+//! section): over the machine's free parameters, the designs whose every
+//! push and tilt return is stable for every pressure distribution (the
+//! strict analysis, [`crate::stability`]) at the fastest belt that allows,
+//! and the Pareto front of throughput (parts per minute, from the cycle
+//! time) against fence length (the machine's size).
+//!
+//! A design is a fence length, a pivot and a push speed; the tilt speed and
+//! the planner's options are given. Its belt speed is found, not chosen:
+//! the plan depends on the belt (the reach check follows the released part
+//! as it drifts), and the belt's top speed on the plan, so each part is
+//! planned at a belt speed, analysed, and planned again at the new top until
+//! the two agree ([`evaluate`]). Several parts share one machine: the belt
+//! is the least of their top speeds, and each part keeps its own plan; the
+//! design's throughput is its slowest part's.
+
+use serde::Serialize;
+
+use crate::machine::{Machine, Pivot};
+use crate::mechanics::PushFunction;
+use crate::part::Part;
+use crate::plan::program::FenceProgram;
+use crate::plan::replay::replay_plan;
+use crate::plan::run::{Which, run};
+use crate::plan::{Plan, PlanOptions, PlanOutcome};
+use crate::stability::{Binding, PushStage, analyze_on};
+
+/// Rounds of planning and analysing a design's belt speed (each round
+/// starts from the last round's top speed).
+const ROUNDS: usize = 5;
+
+/// Relative agreement of the belt speed between rounds that ends them.
+const AGREE: f64 = 1e-3;
+
+/// The parameters one design fixes.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Params {
+    /// Fence length, mm.
+    pub fence_length: f64,
+    /// The pivot.
+    pub pivot: Pivot,
+    /// Push speed, °/s.
+    pub push_speed_deg: f64,
+}
+
+/// One part on a design.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PartOnDesign {
+    /// The part's name.
+    pub name: String,
+    /// Stages of its plan on this machine.
+    pub stages: usize,
+    /// Its own top belt speed with this plan (mm/s; `None`: unlimited up to
+    /// the cap).
+    pub top_belt_speed: Option<f64>,
+    /// Its cycle time at the design's belt speed, s.
+    pub cycle_s: f64,
+    /// Parts per minute.
+    pub parts_per_minute: f64,
+    /// Its plan.
+    #[serde(skip)]
+    pub plan: Plan,
+}
+
+/// A design that feeds every part.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Design {
+    /// What it fixes.
+    pub params: Params,
+    /// The machine, with its belt speed.
+    pub machine: Machine,
+    /// Each part.
+    pub parts: Vec<PartOnDesign>,
+    /// The slowest part's parts per minute.
+    pub parts_per_minute: f64,
+    /// What kind of limit the belt is at.
+    pub limit: Limit,
+    /// When a push or return limits it: the part (index) and its stage,
+    /// orientation and motion (`None`: the belt cap, or the reach).
+    pub limited_by: Option<(usize, Binding)>,
+}
+
+/// Why a design feeds no part set.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Rejected {
+    /// What it fixes.
+    pub params: Params,
+    /// Why, in words.
+    pub reason: String,
+}
+
+/// What one round found at one belt speed: each part's plan and its own
+/// top speed, the least top and what sets it, whether every plan is stable
+/// at that speed.
+struct Round {
+    plans: Vec<(Plan, Option<f64>)>,
+    top: f64,
+    limited_by: Option<(usize, Binding)>,
+    stable: bool,
+}
+
+/// Plan and analyse every part at belt speed `v`; `Err` names the part no
+/// plan this machine can execute orients, and why.
+fn round(
+    parts: &[(Part, PushFunction)],
+    base: &PlanOptions,
+    m: &Machine,
+    belt_max: f64,
+) -> Result<Round, (usize, String)> {
+    let mut r = Round {
+        plans: Vec::with_capacity(parts.len()),
+        top: belt_max,
+        limited_by: None,
+        stable: true,
+    };
+    for (i, (part, pf)) in parts.iter().enumerate() {
+        let opts = PlanOptions {
+            machine: m.clone(),
+            ..base.clone()
+        };
+        let plan = match run(pf, &opts, Which::Auto) {
+            Ok(PlanOutcome::Plan(p)) => p,
+            Ok(PlanOutcome::NotOrientable { reason }) => {
+                return Err((i, format!("not orientable: {reason}")));
+            }
+            Ok(PlanOutcome::SearchLimit { reason, .. }) => return Err((i, reason)),
+            Err(e) => return Err((i, e)),
+        };
+        let st = analyze_on(part, pf, &PushStage::of_plan(pf, &plan), m, 1);
+        r.stable &= st.stable;
+        let own = st.top_belt_speed.unwrap_or(f64::INFINITY);
+        if own < r.top {
+            r.top = own;
+            r.limited_by = st.limited_by.map(|b| (i, b));
+        }
+        r.plans.push((plan, st.top_belt_speed));
+    }
+    Ok(r)
+}
+
+/// The slowest belt a design starts from, per mm/s of `belt_max`.
+const START: f64 = 1e-2;
+
+/// Bisections of the belt speed between a round that works and one whose
+/// plans the machine cannot execute.
+const BISECTIONS: usize = 10;
+
+/// Evaluate one design for `parts` (each with its push function) under
+/// `base` (the planner's options and the machine's other speeds), its belt
+/// capped at `belt_max`: the fastest belt speed at which every part has a
+/// plan this machine can execute that is stable there, the plans, the
+/// cycle times; or why there is none.
+///
+/// From a slow belt, each round plans every part and moves the belt to the
+/// least top speed of the plans; when a faster belt leaves some part
+/// without a plan the machine can execute (the released part drifts
+/// farther while the fence turns back), the belt is bisected between the
+/// last speed that worked and that one.
+pub fn evaluate(
+    parts: &[(Part, PushFunction)],
+    base: &PlanOptions,
+    params: Params,
+    belt_max: f64,
+) -> Result<Design, Rejected> {
+    let reject = |reason: String| Rejected { params, reason };
+    let machine_at = |v: f64| Machine {
+        belt_speed: v,
+        fence_length: params.fence_length,
+        pivot: params.pivot,
+        push_speed_deg: params.push_speed_deg,
+        ..base.machine.clone()
+    };
+    let named = |i: usize, why: &str| format!("{}: {why}", parts[i].0.name);
+    let mut v = START * belt_max;
+    let mut good = match round(parts, base, &machine_at(v), belt_max) {
+        Ok(r) => r,
+        Err((i, why)) => return Err(reject(named(i, &why))),
+    };
+    if good.top <= 0.0 || !good.stable {
+        let what = good.limited_by.map_or(String::new(), |(_, b)| {
+            format!(
+                " (stage {}, from {:.1}°, its {})",
+                b.stage,
+                b.orientation_deg,
+                b.motion.as_str()
+            )
+        });
+        let i = good.limited_by.map_or(0, |l| l.0);
+        return Err(reject(named(
+            i,
+            &format!("no belt speed makes every push stable{what}"),
+        )));
+    }
+    for _ in 0..ROUNDS {
+        let next = good.top.min(belt_max);
+        if (next - v).abs() <= AGREE * v.max(next) {
+            return Ok(finish(parts, params, machine_at(v), good, Limit::Push));
+        }
+        match round(parts, base, &machine_at(next), belt_max) {
+            Ok(r) if r.stable => {
+                v = next;
+                good = r;
+            }
+            // Faster, some plan the machine can execute is not stable, or
+            // there is none: the fastest speed that works lies between.
+            _ => {
+                let (mut lo, mut hi) = (v, next);
+                for _ in 0..BISECTIONS {
+                    let mid = 0.5 * (lo + hi);
+                    match round(parts, base, &machine_at(mid), belt_max) {
+                        Ok(r) if r.stable => {
+                            lo = mid;
+                            good = r;
+                        }
+                        _ => hi = mid,
+                    }
+                }
+                return Ok(finish(parts, params, machine_at(lo), good, Limit::Reach));
+            }
+        }
+    }
+    Ok(finish(parts, params, machine_at(v), good, Limit::Push))
+}
+
+/// What limits a design's belt.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Limit {
+    /// A push or tilt return's top speed (or the belt cap).
+    Push,
+    /// A faster belt leaves a part without a plan this machine can execute
+    /// stably (its release lands it off the fence, or the plan it gets is
+    /// not stable there).
+    Reach,
+}
+
+/// A design's figures once its belt speed has settled.
+fn finish(
+    parts: &[(Part, PushFunction)],
+    params: Params,
+    m: Machine,
+    round: Round,
+    limit: Limit,
+) -> Design {
+    let limited_by = match limit {
+        Limit::Push => round.limited_by,
+        Limit::Reach => None,
+    };
+    let on: Vec<PartOnDesign> = parts
+        .iter()
+        .zip(round.plans)
+        .map(|((part, pf), (plan, top))| {
+            let cycle = FenceProgram::new(&replay_plan(pf, &plan), part, pf, &m).total();
+            PartOnDesign {
+                name: part.name.clone(),
+                stages: plan.stages.len(),
+                top_belt_speed: top,
+                cycle_s: cycle,
+                parts_per_minute: 60.0 / cycle,
+                plan,
+            }
+        })
+        .collect();
+    let ppm = on
+        .iter()
+        .map(|p| p.parts_per_minute)
+        .fold(f64::INFINITY, f64::min);
+    Design {
+        params,
+        machine: m,
+        parts: on,
+        parts_per_minute: ppm,
+        limit,
+        limited_by,
+    }
+}
+
+/// The designs no other beats on both counts: as short a fence and as many
+/// parts per minute, one of them strictly. Sorted by fence length.
+pub fn pareto_front(designs: &[Design]) -> Vec<Design> {
+    let beats = |a: &Design, b: &Design| {
+        a.params.fence_length <= b.params.fence_length
+            && a.parts_per_minute >= b.parts_per_minute
+            && (a.params.fence_length < b.params.fence_length
+                || a.parts_per_minute > b.parts_per_minute)
+    };
+    let mut front: Vec<Design> = designs
+        .iter()
+        .filter(|d| !designs.iter().any(|o| beats(o, d)))
+        .cloned()
+        .collect();
+    front.sort_by(|a, b| {
+        a.params
+            .fence_length
+            .total_cmp(&b.params.fence_length)
+            .then(b.parts_per_minute.total_cmp(&a.parts_per_minute))
+    });
+    // Equal designs (the same figures) once.
+    front.dedup_by(|a, b| {
+        a.params.fence_length == b.params.fence_length && a.parts_per_minute == b.parts_per_minute
+    });
+    front
+}
+
+/// The grid of designs to search: `fences` fence lengths from `fence_min`
+/// to `fence_max` in geometric steps, a fixed joint and rolling pivots of
+/// the given radii, push speeds `push_speeds`.
+pub fn grid(
+    (fence_min, fence_max, fences): (f64, f64, usize),
+    pivots: &[Pivot],
+    push_speeds: &[f64],
+) -> Vec<Params> {
+    let n = fences.max(1);
+    let ratio = if n > 1 {
+        (fence_max / fence_min).powf(1.0 / (n - 1) as f64)
+    } else {
+        1.0
+    };
+    let mut out = Vec::new();
+    for i in 0..n {
+        let fence_length = if n > 1 {
+            fence_min * ratio.powi(i as i32)
+        } else {
+            fence_max
+        };
+        for &pivot in pivots {
+            for &push_speed_deg in push_speeds {
+                out.push(Params {
+                    fence_length,
+                    pivot,
+                    push_speed_deg,
+                });
+            }
+        }
+    }
+    out
+}
+
+/// Evaluate every design of `grid` on `threads` threads: the designs that
+/// feed the parts and the ones rejected, each in the grid's order.
+pub fn search(
+    parts: &[(Part, PushFunction)],
+    base: &PlanOptions,
+    grid: &[Params],
+    belt_max: f64,
+    threads: usize,
+) -> (Vec<Design>, Vec<Rejected>) {
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let mut done: Vec<(usize, Result<Design, Rejected>)> = std::thread::scope(|sc| {
+        let hs: Vec<_> = (0..threads.clamp(1, grid.len().max(1)))
+            .map(|_| {
+                sc.spawn(|| {
+                    let mut mine = Vec::new();
+                    loop {
+                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let Some(&p) = grid.get(i) else { break };
+                        mine.push((i, evaluate(parts, base, p, belt_max)));
+                    }
+                    mine
+                })
+            })
+            .collect();
+        hs.into_iter()
+            .flat_map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .collect()
+    });
+    done.sort_by_key(|d| d.0);
+    let mut ok = Vec::new();
+    let mut bad = Vec::new();
+    for (_, r) in done {
+        match r {
+            Ok(d) => ok.push(d),
+            Err(r) => bad.push(r),
+        }
+    }
+    (ok, bad)
+}
