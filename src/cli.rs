@@ -150,6 +150,18 @@ pub enum Command {
         /// why.
         #[arg(long)]
         json: bool,
+        /// Save the chosen design's plan, its machine with it (one part: a
+        /// plan file; several: a directory, one plan file per part), for
+        /// check, simulate and the dashboard.
+        #[arg(long, value_name = "PLAN.toml|DIR")]
+        out: Option<PathBuf>,
+        /// The design to save: its row on the front (1 = the shortest
+        /// fence) [default: the most parts per minute].
+        #[arg(long, value_name = "N")]
+        pick: Option<usize>,
+        /// Replace plan files that exist.
+        #[arg(long)]
+        force: bool,
     },
     /// Run a plan many times from random starts: in the planner's own
     /// (kinematic) model, or with rigid-body physics (--model physics).

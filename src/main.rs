@@ -329,6 +329,7 @@ fn design_cmd(
     args: &PlanArgs,
     ask: DesignAsk,
     json: bool,
+    (save, pick, force): (Option<&Path>, Option<usize>, bool),
 ) -> Result<ExitCode, Failure> {
     use onejoc::design::{grid, pareto_front, search};
     use onejoc::machine::Pivot;
@@ -384,6 +385,59 @@ fn design_cmd(
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let (ok, rejected) = search(&parts, &base, &designs, belt_max, cores);
     let front = pareto_front(&ok);
+    if let Some(dest) = save {
+        let chosen = match pick {
+            Some(n) => front.get(n.wrapping_sub(1)).ok_or_else(|| {
+                msg(format!(
+                    "--pick {n}: the front has {} designs (1 to {})",
+                    front.len(),
+                    front.len()
+                ))
+            })?,
+            None => front
+                .iter()
+                .max_by(|a, b| a.parts_per_minute.total_cmp(&b.parts_per_minute))
+                .ok_or_else(|| msg("no design feeds the parts: nothing to save"))?,
+        };
+        for (k, ((part, pf), on)) in parts.iter().zip(&chosen.parts).enumerate() {
+            let file_path = if parts.len() == 1 {
+                dest.to_path_buf()
+            } else {
+                let stem = paths[k].file_stem().map_or("part".into(), |s| s.to_owned());
+                dest.join(stem).with_extension("toml")
+            };
+            if parts.len() > 1 {
+                std::fs::create_dir_all(dest)
+                    .map_err(|e| msg(format!("{}: {e}", dest.display())))?;
+            }
+            let bytes = std::fs::read(&paths[k])
+                .map_err(|e| msg(format!("{}: {e}", paths[k].display())))?;
+            let dir = file_path
+                .parent()
+                .filter(|d| !d.as_os_str().is_empty())
+                .unwrap_or(Path::new("."));
+            let rel = relative_path(dir, &paths[k]);
+            let file = PlanFile::from_plan(
+                &on.plan,
+                pf,
+                &part.name,
+                &rel.to_string_lossy().replace('\\', "/"),
+                &bytes,
+            );
+            let text = file
+                .to_toml()
+                .map_err(|e| msg(format!("cannot write the plan: {e}")))?;
+            write_file(&file_path, text, force)?;
+            if !json {
+                err_out(&format!(
+                    "saved {} (fence {:.0} mm, belt {:.2} mm/s)\n",
+                    file_path.display(),
+                    chosen.machine.fence_length,
+                    chosen.machine.belt_speed
+                ));
+            }
+        }
+    }
     out(&if json {
         out::design::json(&front, &rejected, designs.len())
     } else {
@@ -931,6 +985,9 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
             push_speed_max,
             belt_max,
             json,
+            out,
+            pick,
+            force,
         }) => design_cmd(
             &parts,
             &opts,
@@ -942,6 +999,7 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
                 belt_max,
             },
             json,
+            (out.as_deref(), pick, force),
         ),
         Some(Command::Import {
             file,

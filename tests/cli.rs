@@ -1447,6 +1447,56 @@ fn design_reports_the_front_and_refuses_bad_values() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains("--"), "{bad:?}: {err}");
     }
+    // The chosen design saved as a plan file runs in check, on its own
+    // machine: valid, and every push and return stable at its belt.
+    let dir = tempfile::tempdir().unwrap();
+    let plan = dir.path().join("designed.toml");
+    let out = onejoc()
+        .args([
+            "design",
+            "parts/right_triangle.toml",
+            "--fences",
+            "3",
+            "--pivot",
+            "fixed",
+        ])
+        .arg("--out")
+        .arg(&plan)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let out = onejoc()
+        .arg("check")
+        .arg(&plan)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let c: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(c["stable_push"]["stable"], true);
+    let belt = c["stable_push"]["belt_speed"].as_f64().unwrap();
+    assert!(
+        front
+            .iter()
+            .any(|d| d["machine"]["belt_speed"].as_f64() == Some(belt))
+    );
+    let out = onejoc()
+        .args([
+            "design",
+            "parts/right_triangle.toml",
+            "--fences",
+            "3",
+            "--pivot",
+            "fixed",
+            "--pick",
+            "9",
+        ])
+        .arg("--out")
+        .arg(&plan)
+        .output()
+        .unwrap();
+    assert!(!out.status.success() && out.status.code() != Some(101));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--pick 9"));
     let out = onejoc()
         .args(["design", "parts/right_triangle.toml", "no/such/part.toml"])
         .output()
