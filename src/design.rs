@@ -57,6 +57,10 @@ pub struct PartOnDesign {
     pub cycle_s: f64,
     /// Parts per minute.
     pub parts_per_minute: f64,
+    /// After [`verify`]: the kinematic trials run and how many ended in
+    /// the plan's orientation (every push and return checked strictly).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub trials: Option<[usize; 2]>,
     /// Its plan.
     #[serde(skip)]
     pub plan: Plan,
@@ -257,6 +261,7 @@ fn finish(
                 top_belt_speed: top,
                 cycle_s: cycle,
                 parts_per_minute: 60.0 / cycle,
+                trials: None,
                 plan,
             }
         })
@@ -374,4 +379,31 @@ pub fn search(
         }
     }
     (ok, bad)
+}
+
+/// Check each part's plan on design `d` as `check` does (the replay ends in
+/// one orientation) and run `n` kinematic trials of it from random starts
+/// with every push and tilt return checked strictly (a push that leaves
+/// `V_stable` fails the trial): fills each part's
+/// [`PartOnDesign::trials`]. `false` when some plan does not replay to one
+/// orientation.
+pub fn verify(parts: &[(Part, PushFunction)], d: &mut Design, n: usize, seed: u64) -> bool {
+    let mut valid = true;
+    for ((part, pf), on) in parts.iter().zip(d.parts.iter_mut()) {
+        let trace = replay_plan(pf, &on.plan);
+        valid &= matches!(trace.verdict, crate::plan::replay::Verdict::Valid);
+        let mut prog = crate::sim::Program::of_plan(part, pf, &on.plan, &d.machine);
+        prog.check_pushes(part, pf, &d.machine, true);
+        let rep = crate::sim::trials::trials(
+            part,
+            pf,
+            &prog,
+            &d.machine,
+            crate::sim::trials::Noise::default(),
+            n,
+            seed,
+        );
+        on.trials = Some([n, rep.successes]);
+    }
+    valid
 }

@@ -384,7 +384,16 @@ fn design_cmd(
     let base = args.options_for(&parts[0].0);
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let (ok, rejected) = search(&parts, &base, &designs, belt_max, cores);
-    let front = pareto_front(&ok);
+    let mut front = pareto_front(&ok);
+    // Each point of the front as `check` and the simulator see it.
+    for d in &mut front {
+        if !onejoc::design::verify(&parts, d, 1000, 1) {
+            err_out(&format!(
+                "warning: a plan of the design with the {:.0} mm fence does not replay to one orientation\n",
+                d.params.fence_length
+            ));
+        }
+    }
     if let Some(dest) = save {
         let chosen = match pick {
             Some(n) => front.get(n.wrapping_sub(1)).ok_or_else(|| {

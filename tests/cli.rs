@@ -1428,6 +1428,8 @@ fn design_reports_the_front_and_refuses_bad_values() {
     for d in front {
         assert!(d["machine"]["belt_speed"].as_f64().unwrap() > 0.0);
         assert!(d["parts_per_minute"].as_f64().unwrap() > 0.0);
+        // Verified in 1000 kinematic trials with the strict push check.
+        assert_eq!(d["parts"][0]["trials"], serde_json::json!([1000, 1000]));
     }
     // Bad values: a clear message and a plain failure, never a panic.
     for bad in [

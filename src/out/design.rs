@@ -69,8 +69,8 @@ pub fn text(
     let _ = writeln!(s);
     let _ = writeln!(
         s,
-        "  {:>8}  {:<16} {:>7}  {:>10}  {:>9}  {:>8}  limited by",
-        "fence", "pivot", "push", "belt", "cycle", "parts/min"
+        "  {:>8}  {:<16} {:>7}  {:>10}  {:>9}  {:>8}  {:>9}  limited by",
+        "fence", "pivot", "push", "belt", "cycle", "parts/min", "trials"
     );
     for d in front {
         let m = &d.machine;
@@ -94,9 +94,16 @@ pub fn text(
                 format!("{who}{what} from {:.1}°", b.orientation_deg)
             }
         };
+        // The trials' successes, the worst part's.
+        let trials = d
+            .parts
+            .iter()
+            .filter_map(|p| p.trials)
+            .min_by_key(|t| t[1])
+            .map_or("-".to_string(), |[n, ok]| format!("{ok}/{n}"));
         let _ = writeln!(
             s,
-            "  {:>5.0} mm  {:<16} {:>4.0}°/s  {:>5.2} mm/s  {:>7.1} s  {:>9.2}  {why}",
+            "  {:>5.0} mm  {:<16} {:>4.0}°/s  {:>5.2} mm/s  {:>7.1} s  {:>9.2}  {trials:>9}  {why}",
             d.params.fence_length,
             pivot_words(d.params.pivot),
             d.params.push_speed_deg,
@@ -107,7 +114,7 @@ pub fn text(
     }
     let _ = writeln!(
         s,
-        "\n(tilts at {}°/s; the belt is the fastest every push and tilt return is stable at, no margin: run the machine a little slower)",
+        "\n(tilts at {}°/s; trials: of 1000 kinematic runs from random starts, every push and return checked strictly; the belt is the fastest every push and tilt return is stable at, no margin: run the machine a little slower)",
         front[0].machine.tilt_speed_deg
     );
     s
