@@ -144,7 +144,7 @@ pub enum Command {
         #[arg(long, value_name = "DEG_S", default_value_t = 60.0)]
         push_speed_max: f64,
         /// The fastest belt to consider, mm/s.
-        #[arg(long, value_name = "MM_S", default_value_t = 200.0)]
+        #[arg(long, value_name = "MM_S", default_value_t = onejoc::design::BELT_MAX)]
         belt_max: f64,
         /// Print one JSON object: the front, and the designs rejected with
         /// why.

@@ -341,6 +341,48 @@ pub fn grid(
     out
 }
 
+/// The pivots [`standard_grid`] tries.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PivotSet {
+    /// A fixed joint at the fence's middle.
+    Fixed,
+    /// Rolling pivots of a quarter and half the largest part radius.
+    Rolling,
+    /// Both.
+    Both,
+}
+
+/// The default longest fence, in part radii.
+pub const FENCE_MAX_RADII: f64 = 16.0;
+/// The shortest fence searched, in part radii.
+pub const FENCE_MIN_RADII: f64 = 2.5;
+/// The default fastest belt, mm/s.
+pub const BELT_MAX: f64 = 200.0;
+
+/// The grid `design` and the dashboard's design view search for parts of
+/// largest radius `r`: `fences` fence lengths from [`FENCE_MIN_RADII`] radii
+/// to `fence_max`, the pivots of `pivots`, pushes of `push_max` and half of
+/// it.
+pub fn standard_grid(
+    r: f64,
+    fence_max: f64,
+    fences: usize,
+    pivots: PivotSet,
+    push_max: f64,
+) -> Vec<Params> {
+    let rolling = [0.25 * r, 0.5 * r].map(|radius| Pivot::Rolling { radius });
+    let pivots: Vec<Pivot> = match pivots {
+        PivotSet::Fixed => vec![Pivot::Fixed],
+        PivotSet::Rolling => rolling.to_vec(),
+        PivotSet::Both => std::iter::once(Pivot::Fixed).chain(rolling).collect(),
+    };
+    grid(
+        (FENCE_MIN_RADII * r, fence_max, fences),
+        &pivots,
+        &[push_max / 2.0, push_max],
+    )
+}
+
 /// Evaluate every design of `grid` on `threads` threads: the designs that
 /// feed the parts and the ones rejected, each in the grid's order.
 pub fn search(
@@ -357,6 +399,10 @@ pub fn search(
                 sc.spawn(|| {
                     let mut mine = Vec::new();
                     loop {
+                        // (The dashboard's design view can be left.)
+                        if crate::plan::control::cancelled() {
+                            break;
+                        }
                         let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                         let Some(&p) = grid.get(i) else { break };
                         mine.push((i, evaluate(parts, base, p, belt_max)));

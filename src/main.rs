@@ -331,8 +331,7 @@ fn design_cmd(
     json: bool,
     (save, pick, force): (Option<&Path>, Option<usize>, bool),
 ) -> Result<ExitCode, Failure> {
-    use onejoc::design::{grid, pareto_front, search};
-    use onejoc::machine::Pivot;
+    use onejoc::design::{PivotSet, pareto_front, search, standard_grid};
     let mut parts = Vec::with_capacity(paths.len());
     for p in paths {
         let part = load_part(p)?;
@@ -350,8 +349,11 @@ fn design_cmd(
             Err(msg(format!("--{name} {v}: give a positive number")))
         }
     };
-    let fence_min = 2.5 * r;
-    let fence_max = positive("fence-max", ask.fence_max.unwrap_or(16.0 * r))?;
+    let fence_min = onejoc::design::FENCE_MIN_RADII * r;
+    let fence_max = positive(
+        "fence-max",
+        ask.fence_max.unwrap_or(onejoc::design::FENCE_MAX_RADII * r),
+    )?;
     if fence_max < fence_min {
         return Err(msg(format!(
             "--fence-max {fence_max}: the parts need at least {fence_min:.1} mm (2.5 times the largest radius)"
@@ -370,17 +372,12 @@ fn design_cmd(
     onejoc::limits::BELT_SPEED
         .check(belt_max)
         .map_err(|e| msg(e.to_string().replacen("--belt-speed", "--belt-max", 1)))?;
-    let rolling = [0.25 * r, 0.5 * r].map(|radius| Pivot::Rolling { radius });
-    let pivots: Vec<Pivot> = match ask.pivot {
-        PivotChoice::Fixed => vec![Pivot::Fixed],
-        PivotChoice::Rolling => rolling.to_vec(),
-        PivotChoice::Both => std::iter::once(Pivot::Fixed).chain(rolling).collect(),
+    let pivots = match ask.pivot {
+        PivotChoice::Fixed => PivotSet::Fixed,
+        PivotChoice::Rolling => PivotSet::Rolling,
+        PivotChoice::Both => PivotSet::Both,
     };
-    let designs = grid(
-        (fence_min, fence_max, ask.fences),
-        &pivots,
-        &[push_max / 2.0, push_max],
-    );
+    let designs = standard_grid(r, fence_max, ask.fences, pivots, push_max);
     let base = args.options_for(&parts[0].0);
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let (ok, rejected) = search(&parts, &base, &designs, belt_max, cores);
