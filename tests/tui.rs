@@ -824,3 +824,45 @@ fn a_reloaded_plan_goes_through_the_same_validation_and_the_last_good_one_stays(
     assert_eq!(a.saved.as_ref().unwrap().file, good);
     assert_eq!(a.opts.machine.fence_length, 0.0);
 }
+
+#[test]
+fn the_design_view_shows_the_searchs_fastest_design() {
+    use onejoc::design::{
+        BELT_MAX, FENCE_MAX_RADII, PivotSet, pareto_front, search, standard_grid,
+    };
+    let mut a = app("right_triangle");
+    key(&mut a, KeyCode::Char('D'));
+    assert!(a.design_view);
+    let shown = a.designs.clone().expect("the search answered");
+    // The same search `onejoc design PART` runs.
+    let part = load_part(Path::new("parts/right_triangle.toml")).unwrap();
+    let pf = onejoc::mechanics::PushFunction::from_part(&part).unwrap();
+    let r = part.max_radius();
+    let grid = standard_grid(r, FENCE_MAX_RADII * r, 6, PivotSet::Both, 60.0);
+    let (all, _) = search(&[(part, pf)], &a.opts, &grid, BELT_MAX, 2);
+    assert_eq!(shown.tried, grid.len());
+    assert_eq!(shown.all, all);
+    let front = pareto_front(&all);
+    let best = front
+        .iter()
+        .max_by(|x, y| x.parts_per_minute.total_cmp(&y.parts_per_minute))
+        .unwrap();
+    let frame = render_text(&a, 120, 40);
+    assert!(frame.contains("design: parts/min against fence"), "{frame}");
+    assert!(
+        frame.contains(&format!(
+            "best {:.2}/min: {:.0} mm",
+            best.parts_per_minute, best.params.fence_length
+        )),
+        "{frame}"
+    );
+    assert!(frame.contains("D close"), "{frame}");
+    // Esc closes it; D again shows it without searching again.
+    key(&mut a, KeyCode::Esc);
+    assert!(!a.design_view);
+    let fx = a.update(Msg::Key(KeyEvent::new(
+        KeyCode::Char('D'),
+        KeyModifiers::NONE,
+    )));
+    assert!(a.design_view && fx.is_empty());
+}

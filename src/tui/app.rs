@@ -223,6 +223,12 @@ pub struct App {
     pub radius_samples: Vec<(f64, f64)>,
     /// The stable-push view is on (it replaces the function plots).
     pub push_view: bool,
+    /// The design view is on (it replaces the function plots).
+    pub design_view: bool,
+    /// The design view's designs, once its search has answered.
+    pub designs: Option<super::model::DesignShown>,
+    /// The design search asked for and not yet back.
+    design_asked: bool,
     /// Which possible orientation of the stage the view shows.
     pub push_case: usize,
     /// The view's picture, for `(stage, orientation index)`, once its job
@@ -281,6 +287,9 @@ impl App {
         let mut app = App {
             radius_samples: Vec::new(),
             push_view: false,
+            design_view: false,
+            designs: None,
+            design_asked: false,
             push_case: 0,
             push_picture: None,
             push_picture_size: (0, 0),
@@ -406,6 +415,8 @@ impl App {
     pub fn hint_mode(&self) -> Hint {
         if self.planning && self.shown.is_none() {
             Hint::Planning
+        } else if self.design_view {
+            Hint::DesignView
         } else if self.push_view {
             Hint::PushView
         } else if self.debugging() {
@@ -423,6 +434,23 @@ impl App {
         self.playing || self.status.is_some()
     }
 
+    /// The design view's search, when the view is on and its designs are
+    /// neither here nor asked for.
+    fn design_job(&mut self) -> Vec<Effect> {
+        if !self.design_view || self.designs.is_some() || self.design_asked || !self.part_ok {
+            return vec![];
+        }
+        self.design_asked = true;
+        vec![Effect::Spawn(Job::Design(Box::new(
+            super::jobs::DesignJob {
+                generation: self.generation,
+                part: self.part.clone(),
+                pf: self.pf.clone(),
+                opts: self.opts.clone(),
+            },
+        )))]
+    }
+
     /// Ask for a new plan of the part on screen: a new generation, and a
     /// planning job (the current plan stays on screen until it answers).
     fn replan(&mut self) -> Vec<Effect> {
@@ -437,6 +465,9 @@ impl App {
         self.pushes = None;
         self.push_picture = None;
         self.picture_asked = None;
+        // The designs are for the part and options of the old plan.
+        self.designs = None;
+        self.design_asked = false;
         let digest = self
             .part_text
             .as_ref()
@@ -487,8 +518,10 @@ impl App {
         }
         let stages: Vec<PushStage> = PushStage::of_trace(&self.pf, &shown.trace);
         self.shown = Some(shown);
-        // A trial on screen is run again on the new plan.
+        // A trial on screen is run again on the new plan, and the design
+        // view's search for the new part or options.
         let mut fx = self.trial_job();
+        fx.extend(self.design_job());
         // A plan without pushes has no stable-push report (as in `plan`).
         if stages.iter().all(|s| s.final_tilt) {
             return fx;
@@ -743,6 +776,13 @@ impl App {
             }
             JobDone::Analysis { generation, report } if generation == self.generation => {
                 self.pushes = Some(*report);
+            }
+            JobDone::Design {
+                generation,
+                designs,
+            } if generation == self.generation => {
+                self.design_asked = false;
+                self.designs = Some(*designs);
             }
             JobDone::Picture {
                 generation,
@@ -1036,7 +1076,12 @@ impl App {
             }
             Action::Save => return self.save(),
             Action::Log => self.overlay = Overlay::Log(0),
+            Action::DesignView => {
+                self.design_view = !self.design_view;
+                return self.design_job();
+            }
             Action::PushView => {
+                self.design_view = false;
                 self.push_view = !self.push_view;
                 if !self.push_view {
                     self.push_picture = None;
@@ -1072,7 +1117,9 @@ impl App {
             });
             return vec![Effect::Cancel(JobKind::Plan)];
         }
-        if self.push_view {
+        if self.design_view {
+            self.design_view = false;
+        } else if self.push_view {
             self.push_view = false;
             self.push_picture = None;
         } else if !self.goto.is_empty() {

@@ -29,6 +29,8 @@ pub enum JobKind {
     Picture,
     /// A physics trial.
     Trial,
+    /// The design view's search.
+    Design,
 }
 
 /// Plan the part (or replay the saved plan) and simulate the runs.
@@ -110,6 +112,20 @@ pub struct TrialJob {
     pub seed: u64,
 }
 
+/// The design view's search: the machines that feed the part on screen
+/// (`design`'s standard grid) and their front.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignJob {
+    /// The plan it is for.
+    pub generation: u64,
+    /// The part.
+    pub part: Part,
+    /// Its push function.
+    pub pf: PushFunction,
+    /// The planner's options and the machine's other speeds.
+    pub opts: PlanOptions,
+}
+
 /// A job.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Job {
@@ -121,6 +137,8 @@ pub enum Job {
     Picture(Box<PictureJob>),
     /// A physics trial.
     Trial(Box<TrialJob>),
+    /// The design view's search.
+    Design(Box<DesignJob>),
 }
 
 /// A job's answer.
@@ -162,6 +180,13 @@ pub enum JobDone {
         /// The trial, or why there is none.
         trial: Result<Box<super::model::ShownTrial>, String>,
     },
+    /// The design view's designs.
+    Design {
+        /// For which plan.
+        generation: u64,
+        /// Every design that feeds the part, and the front of them.
+        designs: Box<super::model::DesignShown>,
+    },
     /// The job was cancelled.
     Cancelled(JobKind),
 }
@@ -174,6 +199,7 @@ impl Job {
             Job::Analysis(_) => JobKind::Analysis,
             Job::Picture(_) => JobKind::Picture,
             Job::Trial(_) => JobKind::Trial,
+            Job::Design(_) => JobKind::Design,
         }
     }
 
@@ -223,6 +249,24 @@ impl Job {
                 )
                 .map(Box::new),
             },
+            Job::Design(j) => {
+                use crate::design::{
+                    BELT_MAX, FENCE_MAX_RADII, PivotSet, pareto_front, search, standard_grid,
+                };
+                let r = j.part.max_radius();
+                let grid = standard_grid(r, FENCE_MAX_RADII * r, 6, PivotSet::Both, 60.0);
+                let parts = [(j.part, j.pf)];
+                let (all, _) = search(&parts, &j.opts, &grid, BELT_MAX, 1);
+                let front = pareto_front(&all);
+                JobDone::Design {
+                    generation: j.generation,
+                    designs: Box::new(super::model::DesignShown {
+                        tried: grid.len(),
+                        all,
+                        front,
+                    }),
+                }
+            }
             Job::Picture(j) => JobDone::Picture {
                 generation: j.generation,
                 stage: j.stage,

@@ -68,6 +68,8 @@ pub enum Action {
     PushView,
     /// Show the next possible orientation in the stable-push view.
     NextCase,
+    /// Show or hide the design view.
+    DesignView,
     /// Show or hide a physics trial over the plan's prediction.
     Trial,
     /// The next physics trial.
@@ -91,6 +93,8 @@ pub enum Hint {
     Explore,
     /// The stable-push view.
     PushView,
+    /// The design view.
+    DesignView,
     /// While planning.
     Planning,
 }
@@ -326,6 +330,13 @@ pub const KEYS: &[Binding] = &[
         hint: ("o next orientation", &[Hint::PushView]),
     },
     Binding {
+        keys: &[(KeyCode::Char('D'), NONE), (KeyCode::Char('D'), SHIFT)],
+        label: "D",
+        help: "design view: the machines (fence, pivot, push speed, fastest stable belt) that feed this part, parts per minute against fence length, the front highlighted",
+        action: Action::DesignView,
+        hint: ("D close", &[Hint::DesignView]),
+    },
+    Binding {
         keys: &[(KeyCode::Char('t'), NONE)],
         label: "t",
         help: "physics trial: the part as the rigid-body simulation moves it, over the plan's prediction (dimmed), the first step where they differ marked ≠; t again hides it",
@@ -355,6 +366,7 @@ pub const KEYS: &[Binding] = &[
                 Hint::Debug,
                 Hint::Explore,
                 Hint::PushView,
+                Hint::DesignView,
                 Hint::Planning,
             ],
         ),
@@ -436,6 +448,7 @@ mod tests {
             Hint::Debug,
             Hint::Explore,
             Hint::PushView,
+            Hint::DesignView,
             Hint::Planning,
         ] {
             let h = hints(m);

@@ -42,7 +42,9 @@ pub fn view(app: &App, f: &mut Frame) {
         return;
     };
     widgets::part_view::draw(f, a.part, app, theme);
-    if app.push_view {
+    if app.design_view {
+        widgets::design::draw(f, a.radius.union(a.push), app, theme);
+    } else if app.push_view {
         widgets::stable_push::draw(f, a.radius.union(a.push), app, theme);
     } else {
         widgets::functions::draw_radius(f, a.radius, app, theme);

@@ -300,3 +300,16 @@ pub fn starts(
         })
         .collect()
 }
+
+/// The design view's answer: every design of the standard grid that feeds
+/// the part, and their Pareto front of parts per minute against fence
+/// length ([`crate::design`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignShown {
+    /// Designs tried.
+    pub tried: usize,
+    /// The ones that feed the part.
+    pub all: Vec<crate::design::Design>,
+    /// Their front, by fence length.
+    pub front: Vec<crate::design::Design>,
+}

@@ -128,6 +128,7 @@ fn kind_of(done: &JobDone) -> JobKind {
         JobDone::Analysis { .. } => JobKind::Analysis,
         JobDone::Picture { .. } => JobKind::Picture,
         JobDone::Trial { .. } => JobKind::Trial,
+        JobDone::Design { .. } => JobKind::Design,
         JobDone::Cancelled(k) => *k,
     }
 }

@@ -1,6 +1,7 @@
 //! One file per panel and overlay.
 
 pub mod breakpoints;
+pub mod design;
 pub mod diagram;
 pub mod functions;
 pub mod help;
