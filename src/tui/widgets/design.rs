@@ -88,11 +88,18 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
         best.params.push_speed_deg,
         best.machine.belt_speed,
     );
-    let block = Block::bordered().title(format!(
+    let title = format!(
         " design: parts/min against fence ({} of {} feed it) ",
         d.all.len(),
         d.tried
-    ));
+    );
+    // A narrow panel keeps the count.
+    let title = if title.chars().count() + 2 > area.width as usize {
+        format!(" design · {}/{} feed it ", d.all.len(), d.tried)
+    } else {
+        title
+    };
+    let block = Block::bordered().title(title);
     let label = |v: f64, digits: usize| format!("{v:.digits$}");
     let chart = Chart::new(datasets)
         .block(block.title_bottom(TextLine::from(footer)))
