@@ -180,7 +180,9 @@ pub fn evaluate(
         Ok(r) => r,
         Err((i, why)) => return Err(reject(named(i, &why))),
     };
-    if good.top <= 0.0 || !good.stable {
+    // (Unstable at the slow start but with a top: a short fence whose
+    // band lies above it; the rounds move up to the band.)
+    if good.top <= 0.0 {
         let what = good.limited_by.map_or(String::new(), |(_, b)| {
             format!(
                 " (stage {}, from {:.1}°, its {})",
@@ -195,9 +197,14 @@ pub fn evaluate(
             &format!("no belt speed makes every push stable{what}"),
         )));
     }
+    let unsettled = || {
+        reject(format!(
+            "no belt speed found at which every plan is stable (the plans change with the belt) in {ROUNDS} rounds"
+        ))
+    };
     for _ in 0..ROUNDS {
         let next = good.top.min(belt_max);
-        if (next - v).abs() <= AGREE * v.max(next) {
+        if good.stable && (next - v).abs() <= AGREE * v.max(next) {
             return Ok(finish(parts, params, machine_at(v), good, Limit::Push));
         }
         match round(parts, base, &machine_at(next), belt_max) {
@@ -205,6 +212,8 @@ pub fn evaluate(
                 v = next;
                 good = r;
             }
+            // No speed known to work yet to bisect from.
+            _ if !good.stable => return Err(unsettled()),
             // Faster, some plan the machine can execute is not stable, or
             // there is none: the fastest speed that works lies between.
             _ => {
@@ -223,7 +232,11 @@ pub fn evaluate(
             }
         }
     }
-    Ok(finish(parts, params, machine_at(v), good, Limit::Push))
+    if good.stable {
+        Ok(finish(parts, params, machine_at(v), good, Limit::Push))
+    } else {
+        Err(unsettled())
+    }
 }
 
 /// What limits a design's belt.
