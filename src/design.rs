@@ -466,3 +466,30 @@ pub fn verify(parts: &[(Part, PushFunction)], d: &mut Design, n: usize, seed: u6
     }
     valid
 }
+
+/// Why a longer fence stops helping, from the designs found: among those
+/// with `best`'s pivot and push speed, the longest fence beyond `best`'s,
+/// when every one of them feeds fewer parts a minute. `(that design, its
+/// belt is faster than best's)`.
+pub fn longer_fence_costs<'a>(all: &'a [Design], best: &Design) -> Option<(&'a Design, bool)> {
+    let same = |d: &&Design| {
+        d.params.pivot == best.params.pivot
+            && d.params.push_speed_deg == best.params.push_speed_deg
+            && d.params.fence_length > best.params.fence_length
+    };
+    let longer: Vec<&Design> = all.iter().filter(same).collect();
+    if longer.is_empty()
+        || longer
+            .iter()
+            .any(|d| d.parts_per_minute >= best.parts_per_minute)
+    {
+        return None;
+    }
+    let longest = longer
+        .into_iter()
+        .max_by(|a, b| a.params.fence_length.total_cmp(&b.params.fence_length))?;
+    Some((
+        longest,
+        longest.machine.belt_speed > best.machine.belt_speed,
+    ))
+}

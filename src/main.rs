@@ -447,7 +447,7 @@ fn design_cmd(
     out(&if json {
         out::design::json(&front, &rejected, designs.len())
     } else {
-        out::design::text(&parts, &front, &rejected, designs.len())
+        out::design::text(&parts, (&front, &ok), &rejected, designs.len())
     })?;
     Ok(if front.is_empty() {
         ExitCode::from(1)

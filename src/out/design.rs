@@ -36,7 +36,7 @@ fn pivot_words(p: Pivot) -> String {
 /// rejected.
 pub fn text(
     parts: &[(Part, PushFunction)],
-    front: &[Design],
+    (front, all): (&[Design], &[Design]),
     rejected: &[Rejected],
     evaluated: usize,
 ) -> String {
@@ -110,6 +110,20 @@ pub fn text(
             m.belt_speed,
             cycle,
             d.parts_per_minute,
+        );
+    }
+    let best = front
+        .iter()
+        .max_by(|a, b| a.parts_per_minute.total_cmp(&b.parts_per_minute));
+    if let Some((longest, faster)) = best.and_then(|b| crate::design::longer_fence_costs(all, b)) {
+        let _ = writeln!(
+            s,
+            "\nlonger fences (to {:.0} mm) feed {} too{}, but fewer parts a minute ({:.2} at {:.0} mm): a tilt's hold waits for a slide along the whole fence",
+            longest.params.fence_length,
+            if parts.len() == 1 { "it" } else { "them" },
+            if faster { " at faster belts" } else { "" },
+            longest.parts_per_minute,
+            longest.params.fence_length
         );
     }
     let _ = writeln!(
