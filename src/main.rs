@@ -315,6 +315,34 @@ fn batch_row(path: &Path, args: &PlanArgs, analysis: out::plan::Analysis) -> out
     Row::of(&file, vertices, &rep, ms(t))
 }
 
+/// Write `plan` of `part` (its push function, its file) as a plan file at
+/// `dest`, naming the part by its path relative to the plan's folder.
+fn save_plan_file(
+    dest: &Path,
+    plan: &Plan,
+    (part, pf, part_path): (&Part, &PushFunction, &Path),
+    force: bool,
+) -> Result<(), Failure> {
+    let bytes =
+        std::fs::read(part_path).map_err(|e| msg(format!("{}: {e}", part_path.display())))?;
+    let dir = dest
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let rel = relative_path(dir, part_path);
+    let file = PlanFile::from_plan(
+        plan,
+        pf,
+        &part.name,
+        &rel.to_string_lossy().replace('\\', "/"),
+        &bytes,
+    );
+    let text = file
+        .to_toml()
+        .map_err(|e| msg(format!("cannot write the plan: {e}")))?;
+    write_file(dest, text, force)
+}
+
 /// What `onejoc design` was asked.
 struct DesignAsk {
     fence_max: Option<f64>,
@@ -416,24 +444,7 @@ fn design_cmd(
                 std::fs::create_dir_all(dest)
                     .map_err(|e| msg(format!("{}: {e}", dest.display())))?;
             }
-            let bytes = std::fs::read(&paths[k])
-                .map_err(|e| msg(format!("{}: {e}", paths[k].display())))?;
-            let dir = file_path
-                .parent()
-                .filter(|d| !d.as_os_str().is_empty())
-                .unwrap_or(Path::new("."));
-            let rel = relative_path(dir, &paths[k]);
-            let file = PlanFile::from_plan(
-                &on.plan,
-                pf,
-                &part.name,
-                &rel.to_string_lossy().replace('\\', "/"),
-                &bytes,
-            );
-            let text = file
-                .to_toml()
-                .map_err(|e| msg(format!("cannot write the plan: {e}")))?;
-            write_file(&file_path, text, force)?;
+            save_plan_file(&file_path, &on.plan, (part, pf, &paths[k]), force)?;
             if !json {
                 err_out(&format!(
                     "saved {} (fence {:.0} mm, belt {:.2} mm/s)\n",
@@ -713,23 +724,7 @@ fn plan_cmd(
         });
     }
     if let (Some(dest), PlanOutcome::Plan(p)) = (out_path, &outcome) {
-        let bytes = std::fs::read(path).map_err(|e| msg(format!("{}: {e}", path.display())))?;
-        let dir = dest
-            .parent()
-            .filter(|d| !d.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        let rel = relative_path(dir, path);
-        let file = PlanFile::from_plan(
-            p,
-            &pf,
-            &part.name,
-            &rel.to_string_lossy().replace('\\', "/"),
-            &bytes,
-        );
-        let text = file
-            .to_toml()
-            .map_err(|e| msg(format!("cannot write the plan: {e}")))?;
-        write_file(dest, text, force)?;
+        save_plan_file(dest, p, (&part, &pf, path), force)?;
         if !json {
             err_out(&format!("saved {}\n", dest.display()));
         }
