@@ -133,7 +133,7 @@ pub enum Command {
         fence_max: Option<f64>,
         /// How many fence lengths to try (geometric steps from 2.5 part
         /// radii to --fence-max).
-        #[arg(long, value_name = "N", default_value_t = 6)]
+        #[arg(long, value_name = "N", default_value_t = onejoc::design::FENCES)]
         fences: usize,
         /// Which pivots to try: a fixed joint, rolling pivots of a quarter
         /// and half the largest part radius, or both kinds.
@@ -141,7 +141,7 @@ pub enum Command {
         pivot: PivotChoice,
         /// The fastest push to consider, °/s (the search tries it and half
         /// of it).
-        #[arg(long, value_name = "DEG_S", default_value_t = 60.0)]
+        #[arg(long, value_name = "DEG_S", default_value_t = onejoc::design::PUSH_SPEED_MAX)]
         push_speed_max: f64,
         /// The fastest belt to consider, mm/s.
         #[arg(long, value_name = "MM_S", default_value_t = onejoc::design::BELT_MAX)]

@@ -371,6 +371,10 @@ pub const FENCE_MAX_RADII: f64 = 16.0;
 pub const FENCE_MIN_RADII: f64 = 2.5;
 /// The default fastest belt, mm/s.
 pub const BELT_MAX: f64 = 200.0;
+/// The default number of fence lengths.
+pub const FENCES: usize = 6;
+/// The default fastest push, °/s.
+pub const PUSH_SPEED_MAX: f64 = 60.0;
 
 /// The grid `design` and the dashboard's design view search for parts of
 /// largest radius `r`: `fences` fence lengths from [`FENCE_MIN_RADII`] radii

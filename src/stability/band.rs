@@ -273,6 +273,18 @@ impl PushCase {
         rig.center(&self.cfg, self.sense, th, k * self.ratio)
     }
 
+    /// The rotation-center curve at push `k`: `(fence angle, center,
+    /// stable?)` at each sampled angle, in the order the fence passes them.
+    pub fn curve(&self, rig: &Rig, k: f64) -> Vec<(f64, Point2<f64>, bool)> {
+        self.angles
+            .iter()
+            .map(|&th| {
+                let (q, sigma) = self.center(rig, th, k);
+                (th, q, self.cfg.stable(q, sigma))
+            })
+            .collect()
+    }
+
     /// Whether the part is held at fence angle `th` for push `k`.
     pub fn stable_at(&self, rig: &Rig, th: f64, k: f64) -> bool {
         let (q, sigma) = self.center(rig, th, k);

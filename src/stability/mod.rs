@@ -187,13 +187,27 @@ pub fn why_unstable(cfg: &PushConfig, rig: &Rig, fence: Option<f64>, units: &str
         );
     }
     match fence {
-        Some(l) => format!(
-            "the fence cannot hold the part even with the belt stopped: lengthen the fence to {:.1} {units}",
-            (l * 10.0).ceil() / 10.0
+        Some(_) => format!(
+            "the fence cannot hold the part even with the belt stopped: {}",
+            fence_remedy(fence, units)
         ),
         None => format!(
-            "the fence cannot hold the part even with the belt stopped, on any fence up to {CAP_RADII} part radii"
+            "the fence cannot hold the part even with the belt stopped, {}",
+            fence_remedy(fence, units)
         ),
+    }
+}
+
+/// What a longer fence does for a case no belt speed makes stable: the
+/// fence `fence` that holds it with the belt stopped, or none up to the
+/// cap.
+fn fence_remedy(fence: Option<f64>, units: &str) -> String {
+    match fence {
+        Some(l) => format!(
+            "lengthen the fence to {:.1} {units}",
+            (l * 10.0).ceil() / 10.0
+        ),
+        None => format!("on any fence up to {CAP_RADII} part radii"),
     }
 }
 
@@ -455,7 +469,7 @@ pub fn analyze_with(
             at_machine: found.at_machine,
         };
         let why = found.band.is_none().then(|| {
-            let fix = why_unstable(cfg, &rig, fence_at(0.0), &part.units);
+            let stopped = fence_at(0.0);
             // Each motion alone may have speeds, just not the same ones.
             let alone: Vec<_> = cases
                 .iter()
@@ -467,10 +481,9 @@ pub fn analyze_with(
                     band_words(p, omega, k_cap, &part.units),
                     m.tilt_speed_deg,
                     band_words(r, omega, k_cap, &part.units),
-                    fix.strip_prefix("the fence cannot hold the part even with the belt stopped: ")
-                        .unwrap_or(&fix)
+                    fence_remedy(stopped, &part.units)
                 ),
-                _ => fix,
+                _ => why_unstable(cfg, &rig, stopped, &part.units),
             }
         });
         let report = CaseReport {

@@ -158,15 +158,7 @@ pub fn push_picture(
     let cases = super::motions(cfg.clone(), stage, super::return_ratio(m));
     let (least, top) = speeds(stable_band(&cases, &rig, k, None, cap), omega, cap);
     let ret = cases.iter().find(|c| c.motion == super::Motion::TiltReturn);
-    let return_curve = ret.map_or(Vec::new(), |c| {
-        c.angles()
-            .iter()
-            .map(|&th| {
-                let (q, sigma) = c.center(&rig, th, k);
-                (th, q, c.cfg.stable(q, sigma))
-            })
-            .collect()
-    });
+    let return_curve = ret.map_or(Vec::new(), |c| c.curve(&rig, k));
     let return_exit = ret.and_then(|c| c.exit(&rig, k));
     // Frame: the part, the curve, the pivot.
     let pts = cfg

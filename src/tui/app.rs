@@ -1207,32 +1207,21 @@ impl App {
         let stage = st.stage.and_then(|k| shown.trace.stages.get(k));
         let b = &self.breakpoints;
         let n = st.stage.map_or(0, |k| k + 1);
+        // The stage's stable-push report, once it has come.
+        let report = st
+            .stage
+            .and_then(|k| self.pushes.as_ref()?.stages.get(k))
+            .filter(|_| b.unstable_push);
         match (st.kind, stage) {
             (StepKind::Catch, Some(s)) if b.no_shrink && s.after.len() >= s.before.len() => Some(
                 format!("stage {n}: the catch leaves {} orientations", s.after.len()),
             ),
-            (StepKind::Push, Some(_))
-                if b.unstable_push
-                    && self
-                        .pushes
-                        .as_ref()
-                        .and_then(|p| p.stages.get(n - 1))
-                        .is_some_and(|r| !r.push_stable) =>
-            {
+            (StepKind::Push, Some(_)) if report.is_some_and(|r| !r.push_stable) => {
                 Some(format!("stage {n}: the push is not stable"))
             }
-            (StepKind::Tilt, Some(_))
-                if b.unstable_push
-                    && self
-                        .pushes
-                        .as_ref()
-                        .and_then(|p| p.stages.get(n - 1))
-                        .is_some_and(|r| !r.return_stable) =>
-            {
-                Some(format!(
-                    "stage {n}: the fence's return from the tilt is not stable"
-                ))
-            }
+            (StepKind::Tilt, Some(_)) if report.is_some_and(|r| !r.return_stable) => Some(format!(
+                "stage {n}: the fence's return from the tilt is not stable"
+            )),
             (StepKind::Tilt, Some(s)) => {
                 let m = b.tilt_margin?;
                 let least = s

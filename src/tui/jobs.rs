@@ -251,10 +251,18 @@ impl Job {
             },
             Job::Design(j) => {
                 use crate::design::{
-                    BELT_MAX, FENCE_MAX_RADII, PivotSet, pareto_front, search, standard_grid,
+                    BELT_MAX, FENCE_MAX_RADII, FENCES, PUSH_SPEED_MAX, PivotSet, pareto_front,
+                    search, standard_grid,
                 };
+                // `onejoc design PART`'s defaults.
                 let r = j.part.max_radius();
-                let grid = standard_grid(r, FENCE_MAX_RADII * r, 6, PivotSet::Both, 60.0);
+                let grid = standard_grid(
+                    r,
+                    FENCE_MAX_RADII * r,
+                    FENCES,
+                    PivotSet::Both,
+                    PUSH_SPEED_MAX,
+                );
                 let parts = [(j.part, j.pf)];
                 let (all, _) = search(&parts, &j.opts, &grid, BELT_MAX, 1);
                 let front = pareto_front(&all);
