@@ -100,6 +100,8 @@ struct Round {
     plans: Vec<(Plan, Option<f64>)>,
     top: f64,
     limited_by: Option<(usize, Binding)>,
+    /// When no speed serves the binding case: why, from its report.
+    why: Option<String>,
     stable: bool,
 }
 
@@ -115,6 +117,7 @@ fn round(
         plans: Vec::with_capacity(parts.len()),
         top: belt_max,
         limited_by: None,
+        why: None,
         stable: true,
     };
     for (i, (part, pf)) in parts.iter().enumerate() {
@@ -136,6 +139,15 @@ fn round(
         if own < r.top {
             r.top = own;
             r.limited_by = st.limited_by.map(|b| (i, b));
+            r.why = st.limited_by.and_then(|b| {
+                st.stages
+                    .get(b.stage - 1)?
+                    .cases
+                    .iter()
+                    .find(|c| c.orientation_deg == b.orientation_deg)?
+                    .why_unstable
+                    .clone()
+            });
         }
         r.plans.push((plan, st.top_belt_speed));
     }
@@ -192,9 +204,10 @@ pub fn evaluate(
             )
         });
         let i = good.limited_by.map_or(0, |l| l.0);
+        let why = good.why.map_or(String::new(), |w| format!(": {w}"));
         return Err(reject(named(
             i,
-            &format!("no belt speed makes every push stable{what}"),
+            &format!("no belt speed makes every push stable{what}{why}"),
         )));
     }
     let unsettled = || {

@@ -53,8 +53,21 @@ pub fn text(
         front.len()
     );
     if front.is_empty() {
-        let _ = writeln!(s, "no design feeds the parts:");
-        for r in rejected.iter().take(5) {
+        // The longest fence's reasons say most (a short fence is rejected
+        // for being short).
+        let longest = rejected
+            .iter()
+            .map(|r| r.params.fence_length)
+            .fold(0.0, f64::max);
+        let _ = writeln!(
+            s,
+            "no design feeds the parts; on the longest fence tried (--json lists every design):"
+        );
+        for r in rejected
+            .iter()
+            .filter(|r| r.params.fence_length == longest)
+            .take(6)
+        {
             let _ = writeln!(
                 s,
                 "  fence {:.0} mm, {}, push {}°/s: {}",
