@@ -76,6 +76,12 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
             .graph_type(GraphType::Line)
             .style(Style::default().fg(hi))
             .data(&front),
+        // Its points, visible when the front is one design.
+        Dataset::default()
+            .marker(Marker::Block)
+            .graph_type(GraphType::Scatter)
+            .style(Style::default().fg(hi))
+            .data(&front),
     ];
     let pivot = match best.params.pivot {
         Pivot::Fixed => "fixed".to_string(),
