@@ -225,8 +225,8 @@ pub struct LimitingPush {
 }
 
 /// The limiting push of a plan whose stable-push analysis is `top` (the
-/// plan's top belt speed): the first (stage, orientation) that is not
-/// stable just above it (the first push when nothing limits it); `None`
+/// plan's top belt speed): the first (stage, orientation) whose push or
+/// tilt return is not stable just above it (the first push when nothing limits it); `None`
 /// for a plan without pushes. The picture is sampled on a `grid` and
 /// framed to `aspect`.
 pub fn limiting_push(
@@ -250,9 +250,13 @@ pub fn limiting_push(
     let (i, j) = top
         .and_then(|v| {
             let k = v * (1.0 + 1e-3) / omega + 1e-9 * part.max_radius();
+            // Its push or its tilt's return, as the analysis has them.
+            let ratio = super::return_ratio(m);
             cases.find(|&(i, j)| {
                 let cfg = PushConfig::new(part, pf, pf.stable[j].edge, stages[i].stop);
-                exit_angle(&cfg, &rig, stages[i].push, k).is_some()
+                super::motions(cfg, &stages[i], ratio)
+                    .iter()
+                    .any(|c| c.exit(&rig, k).is_some())
             })
         })
         .unwrap_or(first);
