@@ -127,25 +127,8 @@ pub enum Command {
         parts: Vec<PathBuf>,
         #[command(flatten)]
         opts: PlanArgs,
-        /// The longest fence to consider, mm [default: 16 times the
-        /// largest part radius].
-        #[arg(long, value_name = "MM")]
-        fence_max: Option<f64>,
-        /// How many fence lengths to try (geometric steps from 2.5 part
-        /// radii to --fence-max).
-        #[arg(long, value_name = "N", default_value_t = onejoc::design::FENCES)]
-        fences: usize,
-        /// Which pivots to try: a fixed joint, rolling pivots of a quarter
-        /// and half the largest part radius, or both kinds.
-        #[arg(long, value_enum, default_value_t = PivotChoice::Both)]
-        pivot: PivotChoice,
-        /// The fastest push to consider, °/s (the search tries it and half
-        /// of it).
-        #[arg(long, value_name = "DEG_S", default_value_t = onejoc::design::PUSH_SPEED_MAX)]
-        push_speed_max: f64,
-        /// The fastest belt to consider, mm/s.
-        #[arg(long, value_name = "MM_S", default_value_t = onejoc::design::BELT_MAX)]
-        belt_max: f64,
+        #[command(flatten)]
+        design: DesignArgs,
         /// Print one JSON object: the front, and the designs rejected with
         /// why.
         #[arg(long)]
@@ -265,10 +248,12 @@ pub enum Command {
         opts: PlanArgs,
     },
     /// Write pictures for reports: the part, radius and push functions, the
-    /// compact diagram and the plan storyboard (SVG).
+    /// compact diagram and the plan storyboard (SVG); with --design, the
+    /// design search's front and the chosen design's binding push.
     Export {
-        /// Part file (TOML); optional with --plan.
-        part: Option<PathBuf>,
+        /// Part file (TOML); optional with --plan. With --design, one or
+        /// more parts (one machine serves them all).
+        parts: Vec<PathBuf>,
         /// Draw this saved plan's storyboard instead of planning.
         #[arg(long, value_name = "PLAN")]
         plan: Option<PathBuf>,
@@ -282,7 +267,18 @@ pub enum Command {
         /// error and stays as it was).
         #[arg(long)]
         force: bool,
-
+        /// Draw the machine design search (as `onejoc design` runs it):
+        /// design_front.svg, parts a minute against fence length, and
+        /// design_push.svg, the stable-push view of the push or tilt
+        /// return that sets the chosen design's belt.
+        #[arg(long, conflicts_with = "plan")]
+        design: bool,
+        /// With --design: the design to draw, its row on the front (1 =
+        /// the shortest fence) [default: the most parts per minute].
+        #[arg(long, value_name = "N", requires = "design")]
+        pick: Option<usize>,
+        #[command(flatten, next_help_heading = "Design search (with --design)")]
+        search: DesignArgs,
         #[command(flatten)]
         opts: PlanArgs,
     },
@@ -345,6 +341,52 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+/// The design search's grid and belt (`design`, and `export --design`).
+#[derive(Debug, Clone, PartialEq, Args)]
+pub struct DesignArgs {
+    /// The longest fence to consider, mm [default: 16 times the
+    /// largest part radius].
+    #[arg(long, value_name = "MM")]
+    pub fence_max: Option<f64>,
+    /// How many fence lengths to try (geometric steps from 2.5 part
+    /// radii to --fence-max).
+    #[arg(long, value_name = "N", default_value_t = onejoc::design::FENCES)]
+    pub fences: usize,
+    /// Which pivots to try: a fixed joint, rolling pivots of a quarter
+    /// and half the largest part radius, or both kinds.
+    #[arg(long, value_enum, default_value_t = PivotChoice::Both)]
+    pub pivot: PivotChoice,
+    /// The fastest push to consider, °/s (the search tries it and half
+    /// of it).
+    #[arg(long, value_name = "DEG_S", default_value_t = onejoc::design::PUSH_SPEED_MAX)]
+    pub push_speed_max: f64,
+    /// The fastest belt to consider, mm/s.
+    #[arg(long, value_name = "MM_S", default_value_t = onejoc::design::BELT_MAX)]
+    pub belt_max: f64,
+    /// The tilt caps to try, degrees, comma-separated (each plan tilts by
+    /// the least tilt limit of its orientations, capped) [default:
+    /// 30,45,60, or --tilt-cap's value when it is given].
+    #[arg(long, value_name = "DEG,...", value_delimiter = ',')]
+    pub tilt_caps: Option<Vec<f64>>,
+    /// Run the belt this much below the top speed every push and tilt
+    /// return is stable at, percent (the plans are planned and checked
+    /// again at the slower belt).
+    #[arg(long, value_name = "PCT", default_value_t = 0.0)]
+    pub margin: f64,
+}
+
+impl DesignArgs {
+    /// Whether every flag is at its default (as clap has them).
+    pub fn is_default(&self) -> bool {
+        use clap::FromArgMatches;
+        let cmd = <Self as Args>::augment_args(clap::Command::new("defaults"));
+        cmd.try_get_matches_from(["defaults"])
+            .ok()
+            .and_then(|m| Self::from_arg_matches(&m).ok())
+            .is_some_and(|d| &d == self)
+    }
 }
 
 /// The pivots `design` tries.

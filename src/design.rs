@@ -23,7 +23,7 @@ use crate::plan::program::FenceProgram;
 use crate::plan::replay::replay_plan;
 use crate::plan::run::{Which, run};
 use crate::plan::{Plan, PlanOptions, PlanOutcome};
-use crate::stability::{Binding, PushStage, analyze_on};
+use crate::stability::{Binding, CAP_RADII, PushStage, analyze_on, belt_speed_band};
 
 /// Rounds of planning and analysing a design's belt speed (each round
 /// starts from the last round's top speed).
@@ -41,6 +41,27 @@ pub struct Params {
     pub pivot: Pivot,
     /// Push speed, °/s.
     pub push_speed_deg: f64,
+    /// The largest tilt the plans may use, degrees (the planner's tilt
+    /// cap).
+    pub tilt_cap_deg: f64,
+}
+
+/// The belt a design may run: its cap, and the margin it keeps below the
+/// top speed every push and return is stable at.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Belt {
+    /// The fastest belt considered, mm/s.
+    pub max: f64,
+    /// The fraction of the top speed given up (0: run at the top; 0.1:
+    /// 10% below it).
+    pub margin: f64,
+}
+
+impl Belt {
+    /// Capped at `max` mm/s, with no margin.
+    pub fn capped(max: f64) -> Self {
+        Belt { max, margin: 0.0 }
+    }
 }
 
 /// One part on a design.
@@ -71,8 +92,11 @@ pub struct PartOnDesign {
 pub struct Design {
     /// What it fixes.
     pub params: Params,
-    /// The machine, with its belt speed.
+    /// The machine, with its belt speed (the top speed less the margin).
     pub machine: Machine,
+    /// The fastest belt that feeds the parts on this design, mm/s (the
+    /// machine's belt is this less the margin).
+    pub top_belt_speed: f64,
     /// Each part.
     pub parts: Vec<PartOnDesign>,
     /// The slowest part's parts per minute.
@@ -82,6 +106,11 @@ pub struct Design {
     /// When a push or return limits it: the part (index) and its stage,
     /// orientation and motion (`None`: the belt cap, or the reach).
     pub limited_by: Option<(usize, Binding)>,
+    /// After [`fence_ceiling`]: the top belt speed of the binding part's
+    /// plan on a fence of [`CAP_RADII`] part radii, mm/s (what any longer
+    /// fence could give this plan; `None`: not computed, or unlimited).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub belt_on_longest_fence: Option<f64>,
 }
 
 /// Why a design feeds no part set.
@@ -176,8 +205,13 @@ pub fn evaluate(
     parts: &[(Part, PushFunction)],
     base: &PlanOptions,
     params: Params,
-    belt_max: f64,
+    belt: Belt,
 ) -> Result<Design, Rejected> {
+    let belt_max = belt.max;
+    let base = &PlanOptions {
+        tilt_cap_deg: params.tilt_cap_deg,
+        ..base.clone()
+    };
     let reject = |reason: String| Rejected { params, reason };
     let machine_at = |v: f64| Machine {
         belt_speed: v,
@@ -210,6 +244,36 @@ pub fn evaluate(
             &format!("no belt speed makes every push stable{what}{why}"),
         )));
     }
+    // The design at the top speed `v` found, less the margin: its plans
+    // are planned again at the slower belt (they may differ), and must be
+    // stable there too.
+    let done = |v: f64, at_top: Round, limit: Limit| -> Result<Design, Rejected> {
+        if belt.margin <= 0.0 {
+            return Ok(finish(parts, params, (machine_at(v), v), at_top, limit));
+        }
+        let slow = v * (1.0 - belt.margin);
+        match round(parts, base, &machine_at(slow), belt_max) {
+            Ok(r) if r.stable => Ok(finish(parts, params, (machine_at(slow), v), r, limit)),
+            Ok(r) => Err(reject(format!(
+                "{:.0}% below its top belt speed ({v:.2} mm/s) some push or return is not stable{}: a smaller --margin",
+                100.0 * belt.margin,
+                r.limited_by.map_or(String::new(), |(i, b)| format!(
+                    " ({}, stage {}, from {:.1}°, its {})",
+                    parts[i].0.name,
+                    b.stage,
+                    b.orientation_deg,
+                    b.motion.as_str()
+                ))
+            ))),
+            Err((i, why)) => Err(reject(named(
+                i,
+                &format!(
+                    "{:.0}% below the top belt speed ({v:.2} mm/s): {why}",
+                    100.0 * belt.margin
+                ),
+            ))),
+        }
+    };
     let unsettled = || {
         reject(format!(
             "no belt speed found at which every plan is stable (the plans change with the belt) in {ROUNDS} rounds"
@@ -218,7 +282,7 @@ pub fn evaluate(
     for _ in 0..ROUNDS {
         let next = good.top.min(belt_max);
         if good.stable && (next - v).abs() <= AGREE * v.max(next) {
-            return Ok(finish(parts, params, machine_at(v), good, Limit::Push));
+            return done(v, good, Limit::Push);
         }
         match round(parts, base, &machine_at(next), belt_max) {
             Ok(r) if r.stable => {
@@ -241,12 +305,12 @@ pub fn evaluate(
                         _ => hi = mid,
                     }
                 }
-                return Ok(finish(parts, params, machine_at(lo), good, Limit::Reach));
+                return done(lo, good, Limit::Reach);
             }
         }
     }
     if good.stable {
-        Ok(finish(parts, params, machine_at(v), good, Limit::Push))
+        done(v, good, Limit::Push)
     } else {
         Err(unsettled())
     }
@@ -268,7 +332,7 @@ pub enum Limit {
 fn finish(
     parts: &[(Part, PushFunction)],
     params: Params,
-    m: Machine,
+    (m, top): (Machine, f64),
     round: Round,
     limit: Limit,
 ) -> Design {
@@ -299,10 +363,12 @@ fn finish(
     Design {
         params,
         machine: m,
+        top_belt_speed: top,
         parts: on,
         parts_per_minute: ppm,
         limit,
         limited_by,
+        belt_on_longest_fence: None,
     }
 }
 
@@ -335,11 +401,12 @@ pub fn pareto_front(designs: &[Design]) -> Vec<Design> {
 
 /// The grid of designs to search: `fences` fence lengths from `fence_min`
 /// to `fence_max` in geometric steps, a fixed joint and rolling pivots of
-/// the given radii, push speeds `push_speeds`.
+/// the given radii, push speeds `push_speeds` and tilt caps `tilt_caps`.
 pub fn grid(
     (fence_min, fence_max, fences): (f64, f64, usize),
     pivots: &[Pivot],
     push_speeds: &[f64],
+    tilt_caps: &[f64],
 ) -> Vec<Params> {
     let n = fences.max(1);
     let ratio = if n > 1 {
@@ -356,11 +423,14 @@ pub fn grid(
         };
         for &pivot in pivots {
             for &push_speed_deg in push_speeds {
-                out.push(Params {
-                    fence_length,
-                    pivot,
-                    push_speed_deg,
-                });
+                for &tilt_cap_deg in tilt_caps {
+                    out.push(Params {
+                        fence_length,
+                        pivot,
+                        push_speed_deg,
+                        tilt_cap_deg,
+                    });
+                }
             }
         }
     }
@@ -388,17 +458,32 @@ pub const BELT_MAX: f64 = 200.0;
 pub const FENCES: usize = 6;
 /// The default fastest push, °/s.
 pub const PUSH_SPEED_MAX: f64 = 60.0;
+/// The default tilt caps tried, degrees (the paper's 45° among them): a
+/// steeper tilt slides the part to the stop sooner, but its hold and its
+/// return ask more of the fence.
+pub const TILT_CAPS: [f64; 3] = [30.0, 45.0, 60.0];
+
+/// The tilt caps a search tries when none are asked for: the planner's cap
+/// alone when it is not the default (the user chose it), else
+/// [`TILT_CAPS`].
+pub fn default_tilt_caps(planner_cap: f64) -> Vec<f64> {
+    if planner_cap == crate::plan::options::DEFAULT_TILT_CAP_DEG {
+        TILT_CAPS.to_vec()
+    } else {
+        vec![planner_cap]
+    }
+}
 
 /// The grid `design` and the dashboard's design view search for parts of
 /// largest radius `r`: `fences` fence lengths from [`FENCE_MIN_RADII`] radii
 /// to `fence_max`, the pivots of `pivots`, pushes of `push_max` and half of
-/// it.
+/// it, and the tilt caps `tilt_caps`.
 pub fn standard_grid(
     r: f64,
-    fence_max: f64,
-    fences: usize,
+    (fence_max, fences): (f64, usize),
     pivots: PivotSet,
     push_max: f64,
+    tilt_caps: &[f64],
 ) -> Vec<Params> {
     let rolling = [0.25 * r, 0.5 * r].map(|radius| Pivot::Rolling { radius });
     let pivots: Vec<Pivot> = match pivots {
@@ -410,6 +495,7 @@ pub fn standard_grid(
         (FENCE_MIN_RADII * r, fence_max, fences),
         &pivots,
         &[push_max / 2.0, push_max],
+        tilt_caps,
     )
 }
 
@@ -419,7 +505,7 @@ pub fn search(
     parts: &[(Part, PushFunction)],
     base: &PlanOptions,
     grid: &[Params],
-    belt_max: f64,
+    belt: Belt,
     threads: usize,
 ) -> (Vec<Design>, Vec<Rejected>) {
     let next = std::sync::atomic::AtomicUsize::new(0);
@@ -435,7 +521,7 @@ pub fn search(
                         }
                         let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                         let Some(&p) = grid.get(i) else { break };
-                        mine.push((i, evaluate(parts, base, p, belt_max)));
+                        mine.push((i, evaluate(parts, base, p, belt)));
                     }
                     mine
                 })
@@ -485,13 +571,14 @@ pub fn verify(parts: &[(Part, PushFunction)], d: &mut Design, n: usize, seed: u6
 }
 
 /// Why a longer fence stops helping, from the designs found: among those
-/// with `best`'s pivot and push speed, the longest fence beyond `best`'s,
+/// with `best`'s pivot, push speed and tilt cap, the longest fence beyond `best`'s,
 /// when every one of them feeds fewer parts a minute. `(that design, its
 /// belt is faster than best's)`.
 pub fn longer_fence_costs<'a>(all: &'a [Design], best: &Design) -> Option<(&'a Design, bool)> {
     let same = |d: &&Design| {
         d.params.pivot == best.params.pivot
             && d.params.push_speed_deg == best.params.push_speed_deg
+            && d.params.tilt_cap_deg == best.params.tilt_cap_deg
             && d.params.fence_length > best.params.fence_length
     };
     let longer: Vec<&Design> = all.iter().filter(same).collect();
@@ -509,4 +596,24 @@ pub fn longer_fence_costs<'a>(all: &'a [Design], best: &Design) -> Option<(&'a D
         longest,
         longest.machine.belt_speed > best.machine.belt_speed,
     ))
+}
+
+/// What a longer fence could give design `d`, whose belt a push or tilt
+/// return limits: the binding part's plan, the same pushes, analysed on a
+/// fence of [`CAP_RADII`] part radii (fills
+/// [`Design::belt_on_longest_fence`]). On a steep push the rotation center
+/// rises `v / omega * sin(theta)` above the fence, whatever its length,
+/// and `V_stable` above the fence is a band of bounded height: the belt
+/// drags the part down the fence, and the top speed tends to a ceiling
+/// that only a slower belt (or a faster push) respects.
+pub fn fence_ceiling(parts: &[(Part, PushFunction)], d: &mut Design) {
+    let Some((i, _)) = d.limited_by else { return };
+    let Some(((part, pf), on)) = parts.get(i).zip(d.parts.get(i)) else {
+        return;
+    };
+    let m = Machine {
+        fence_length: CAP_RADII * part.max_radius(),
+        ..d.machine.clone()
+    };
+    d.belt_on_longest_fence = belt_speed_band(part, pf, &PushStage::of_plan(pf, &on.plan), &m).1;
 }

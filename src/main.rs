@@ -25,7 +25,7 @@ use onejoc::tui::theme::Palette;
 
 mod cli;
 
-use cli::{AnalysisArg, Cli, Command, PivotChoice, PlanArgs, PlannerArg};
+use cli::{AnalysisArg, Cli, Command, DesignArgs, PivotChoice, PlanArgs, PlannerArg};
 
 /// Write to stderr; a closed stderr is not worth a panic.
 fn err_out(s: &str) {
@@ -343,23 +343,23 @@ fn save_plan_file(
     write_file(dest, text, force)
 }
 
-/// What `onejoc design` was asked.
-struct DesignAsk {
-    fence_max: Option<f64>,
-    fences: usize,
-    pivot: PivotChoice,
-    push_speed_max: f64,
-    belt_max: f64,
+/// A design search as `onejoc design` runs it: the parts, the designs that
+/// feed them, their front (each point verified) and the ones rejected.
+struct Searched {
+    parts: Vec<(Part, PushFunction)>,
+    feeding: Vec<onejoc::design::Design>,
+    front: Vec<onejoc::design::Design>,
+    rejected: Vec<onejoc::design::Rejected>,
+    evaluated: usize,
 }
 
-fn design_cmd(
+/// Load `paths` and search the grid `ask` describes, under `args`.
+fn design_search(
     paths: &[PathBuf],
     args: &PlanArgs,
-    ask: DesignAsk,
-    json: bool,
-    (save, pick, force): (Option<&Path>, Option<usize>, bool),
-) -> Result<ExitCode, Failure> {
-    use onejoc::design::{PivotSet, pareto_front, search, standard_grid};
+    ask: &DesignArgs,
+) -> Result<Searched, Failure> {
+    use onejoc::design::{Belt, PivotSet, pareto_front, search, standard_grid};
     let mut parts = Vec::with_capacity(paths.len());
     for p in paths {
         let part = load_part(p)?;
@@ -400,18 +400,40 @@ fn design_cmd(
     onejoc::limits::BELT_SPEED
         .check(belt_max)
         .map_err(|e| msg(e.to_string().replacen("--belt-speed", "--belt-max", 1)))?;
+    if !(ask.margin.is_finite() && (0.0..100.0).contains(&ask.margin)) {
+        return Err(msg(format!(
+            "--margin {}: give a percentage from 0 to below 100",
+            ask.margin
+        )));
+    }
+    let caps = ask
+        .tilt_caps
+        .clone()
+        .unwrap_or_else(|| onejoc::design::default_tilt_caps(args.tilt_cap));
+    for &c in &caps {
+        if !(c > 0.0 && c < 90.0) {
+            return Err(msg(format!(
+                "--tilt-caps {c}: each tilt cap must be above 0 and below 90 degrees"
+            )));
+        }
+    }
     let pivots = match ask.pivot {
         PivotChoice::Fixed => PivotSet::Fixed,
         PivotChoice::Rolling => PivotSet::Rolling,
         PivotChoice::Both => PivotSet::Both,
     };
-    let designs = standard_grid(r, fence_max, ask.fences, pivots, push_max);
+    let designs = standard_grid(r, (fence_max, ask.fences), pivots, push_max, &caps);
     let base = args.options_for(&parts[0].0);
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let (ok, rejected) = search(&parts, &base, &designs, belt_max, cores);
-    let mut front = pareto_front(&ok);
+    let belt = Belt {
+        max: belt_max,
+        margin: ask.margin / 100.0,
+    };
+    let (feeding, rejected) = search(&parts, &base, &designs, belt, cores);
+    let mut front = pareto_front(&feeding);
     // Each point of the front as `check` and the simulator see it.
     for d in &mut front {
+        onejoc::design::fence_ceiling(&parts, d);
         if !onejoc::design::verify(&parts, d, 1000, 1) {
             err_out(&format!(
                 "warning: a plan of the design with the {:.0} mm fence does not replay to one orientation\n",
@@ -419,20 +441,52 @@ fn design_cmd(
             ));
         }
     }
+    Ok(Searched {
+        parts,
+        feeding,
+        front,
+        rejected,
+        evaluated: designs.len(),
+    })
+}
+
+/// The design `--pick N` names on the front, else the one with the most
+/// parts per minute.
+fn chosen_design(
+    front: &[onejoc::design::Design],
+    pick: Option<usize>,
+) -> Result<&onejoc::design::Design, Failure> {
+    match pick {
+        Some(n) => front.get(n.wrapping_sub(1)).ok_or_else(|| {
+            msg(format!(
+                "--pick {n}: the front has {} designs (1 to {})",
+                front.len(),
+                front.len()
+            ))
+        }),
+        None => front
+            .iter()
+            .max_by(|a, b| a.parts_per_minute.total_cmp(&b.parts_per_minute))
+            .ok_or_else(|| msg("no design feeds the parts: nothing to save or draw")),
+    }
+}
+
+fn design_cmd(
+    paths: &[PathBuf],
+    args: &PlanArgs,
+    ask: &DesignArgs,
+    json: bool,
+    (save, pick, force): (Option<&Path>, Option<usize>, bool),
+) -> Result<ExitCode, Failure> {
+    let Searched {
+        parts,
+        feeding,
+        front,
+        rejected,
+        evaluated,
+    } = design_search(paths, args, ask)?;
     if let Some(dest) = save {
-        let chosen = match pick {
-            Some(n) => front.get(n.wrapping_sub(1)).ok_or_else(|| {
-                msg(format!(
-                    "--pick {n}: the front has {} designs (1 to {})",
-                    front.len(),
-                    front.len()
-                ))
-            })?,
-            None => front
-                .iter()
-                .max_by(|a, b| a.parts_per_minute.total_cmp(&b.parts_per_minute))
-                .ok_or_else(|| msg("no design feeds the parts: nothing to save"))?,
-        };
+        let chosen = chosen_design(&front, pick)?;
         for (k, ((part, pf), on)) in parts.iter().zip(&chosen.parts).enumerate() {
             let file_path = if parts.len() == 1 {
                 dest.to_path_buf()
@@ -456,9 +510,9 @@ fn design_cmd(
         }
     }
     out(&if json {
-        out::design::json(&front, &rejected, designs.len())
+        out::design::json((&front, &feeding), &rejected, evaluated)
     } else {
-        out::design::text(&parts, (&front, &ok), &rejected, designs.len())
+        out::design::text(&parts, (&front, &feeding), &rejected, evaluated)
     })?;
     Ok(if front.is_empty() {
         ExitCode::from(1)
@@ -595,19 +649,115 @@ fn import_cmd(
     }
 }
 
-fn export_cmd(
-    part_arg: Option<&Path>,
-    plan_arg: Option<&Path>,
+/// Write `(file name, SVG)` pictures into `dir` as SVG or PNG, all or
+/// nothing: no picture is replaced without `force`. The list of files
+/// written.
+fn write_pictures(
+    pictures: Vec<(String, String)>,
     dir: &Path,
     format: &str,
-    args: &PlanArgs,
     force: bool,
+) -> Result<String, Failure> {
+    let mut files = Vec::new();
+    for (name, svg) in pictures {
+        files.push(if format == "png" {
+            let png = out::export::svg_to_png(&svg).map_err(|e| msg(format!("{name}: {e}")))?;
+            (dir.join(name.replace(".svg", ".png")), png)
+        } else {
+            (dir.join(&name), svg.into_bytes())
+        });
+    }
+    if !force && let Some((p, _)) = files.iter().find(|(p, _)| p.exists()) {
+        return Err(msg(format!(
+            "{} exists (use --force to replace the pictures in {})",
+            p.display(),
+            dir.display()
+        )));
+    }
+    let mut written = String::new();
+    for (path, bytes) in files {
+        write_file(&path, bytes, true)?;
+        written.push_str(&format!("wrote {}\n", path.display()));
+    }
+    Ok(written)
+}
+
+/// `export --design`: the search's front, and the chosen design's binding
+/// push or tilt return in the stable-push view.
+fn export_design(
+    paths: &[PathBuf],
+    args: &PlanArgs,
+    (ask, pick): (&DesignArgs, Option<usize>),
+    (dir, format, force): (&Path, &str, bool),
+) -> Result<(), Failure> {
+    if paths.is_empty() {
+        return Err(msg("export --design needs one or more PART files"));
+    }
+    let found = design_search(paths, args, ask)?;
+    let chosen = chosen_design(&found.front, pick).map_err(|e| {
+        if found.front.is_empty() {
+            msg(format!(
+                "no design of the {} tried feeds the parts: nothing to draw (onejoc design {} says why)",
+                found.evaluated,
+                paths
+                    .iter()
+                    .map(|p| p.display().to_string())
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            ))
+        } else {
+            e
+        }
+    })?;
+    let mut pictures = vec![(
+        "design_front.svg".to_string(),
+        out::export::design_front_svg(&found.parts, (&found.feeding, &found.front), chosen),
+    )];
+    // The part whose push or return sets the belt (the first when the
+    // reach or the cap does), at its own top speed.
+    let k = chosen.limited_by.map_or(0, |(i, _)| i);
+    let (part, pf) = &found.parts[k];
+    let on = &chosen.parts[k];
+    let stages = PushStage::of_plan(pf, &on.plan);
+    if let Some(l) = onejoc::stability::limiting_push(
+        part,
+        pf,
+        &stages,
+        &chosen.machine,
+        on.top_belt_speed,
+        (136, 68),
+        Some(2.0),
+    ) {
+        pictures.push((
+            "design_push.svg".to_string(),
+            out::export::stable_push_svg(part, &l, &chosen.machine),
+        ));
+    }
+    out(&write_pictures(pictures, dir, format, force)?)
+}
+
+fn export_cmd(
+    parts: &[PathBuf],
+    plan_arg: Option<&Path>,
+    (dir, format, force): (&Path, &str, bool),
+    args: &PlanArgs,
+    design: Option<(&DesignArgs, Option<usize>)>,
 ) -> Result<(), Failure> {
     if format != "svg" && format != "png" {
         return Err(msg(format!(
             "format {format:?} is not supported: use --format svg or png"
         )));
     }
+    if let Some(d) = design {
+        return export_design(parts, args, d, (dir, format, force));
+    }
+    if parts.len() > 1 {
+        return Err(msg(format!(
+            "export draws one part ({} given): several parts only with --design",
+            parts.len()
+        )));
+    }
+    let part_arg = parts.first().map(PathBuf::as_path);
     let (saved, part, pf, digest) = part_and_plan(part_arg, plan_arg, "export")?;
     let (trace, machine) = match &saved {
         Some(f) => {
@@ -640,28 +790,7 @@ fn export_cmd(
         limiting: limiting.as_ref(),
         machine: &machine,
     });
-    let mut files = Vec::new();
-    for (name, svg) in out::export::pictures(&part, &pf, plan) {
-        files.push(if format == "png" {
-            let png = out::export::svg_to_png(&svg).map_err(|e| msg(format!("{name}: {e}")))?;
-            (dir.join(name.replace(".svg", ".png")), png)
-        } else {
-            (dir.join(&name), svg.into_bytes())
-        });
-    }
-    // All or nothing: no picture is replaced without --force.
-    if !force && let Some((p, _)) = files.iter().find(|(p, _)| p.exists()) {
-        return Err(msg(format!(
-            "{} exists (use --force to replace the pictures in {})",
-            p.display(),
-            dir.display()
-        )));
-    }
-    let mut written = String::new();
-    for (path, bytes) in files {
-        write_file(&path, bytes, true)?;
-        written.push_str(&format!("wrote {}\n", path.display()));
-    }
+    let mut written = write_pictures(out::export::pictures(&part, &pf, plan), dir, format, force)?;
     if trace.is_none() {
         written.push_str("no plan: the storyboard is left out\n");
     }
@@ -980,11 +1109,7 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
         Some(Command::Design {
             parts,
             opts,
-            fence_max,
-            fences,
-            pivot,
-            push_speed_max,
-            belt_max,
+            design,
             json,
             out,
             pick,
@@ -992,13 +1117,7 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
         }) => design_cmd(
             &parts,
             &opts,
-            DesignAsk {
-                fence_max,
-                fences,
-                pivot,
-                push_speed_max,
-                belt_max,
-            },
+            &design,
             json,
             (out.as_deref(), pick, force),
         ),
@@ -1039,20 +1158,29 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
             import_cmd(&file, &o, list, dest.as_deref(), force).map(|_| ExitCode::SUCCESS)
         }
         Some(Command::Export {
-            part,
+            parts,
             plan,
             out,
             format,
             opts,
             force,
-        }) => export_cmd(
-            part.as_deref(),
-            plan.as_deref(),
-            &out,
-            &format,
-            &opts,
-            force,
-        )
+            design,
+            pick,
+            search,
+        }) => {
+            if !design && !search.is_default() {
+                return Err(msg(
+                    "--fence-max, --fences, --pivot, --push-speed-max, --belt-max, --tilt-caps and --margin are for export --design",
+                ));
+            }
+            export_cmd(
+                &parts,
+                plan.as_deref(),
+                (&out, &format, force),
+                &opts,
+                design.then_some((&search, pick)),
+            )
+        }
         .map(|_| ExitCode::SUCCESS),
         Some(Command::Render {
             part,

@@ -1396,6 +1396,8 @@ fn design_reports_the_front_and_refuses_bad_values() {
             "3",
             "--pivot",
             "fixed",
+            "--tilt-caps",
+            "60",
         ])
         .output()
         .unwrap();
@@ -1417,15 +1419,28 @@ fn design_reports_the_front_and_refuses_bad_values() {
             "3",
             "--pivot",
             "fixed",
+            "--tilt-caps",
+            "30,60",
+            "--margin",
+            "10",
             "--json",
         ])
         .output()
         .unwrap();
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(v["evaluated"], 6);
+    // 3 fences, 2 push speeds, 2 tilt caps.
+    assert_eq!(v["evaluated"], 12);
     let front = v["front"].as_array().unwrap();
     assert!(!front.is_empty());
     for d in front {
+        let cap = d["params"]["tilt_cap_deg"].as_f64().unwrap();
+        assert!(cap == 30.0 || cap == 60.0, "{cap}");
+        // 10% below the top speed.
+        let (belt, top) = (
+            d["machine"]["belt_speed"].as_f64().unwrap(),
+            d["top_belt_speed"].as_f64().unwrap(),
+        );
+        assert!((belt - 0.9 * top).abs() < 1e-9 * top, "{belt} {top}");
         assert!(d["machine"]["belt_speed"].as_f64().unwrap() > 0.0);
         assert!(d["parts_per_minute"].as_f64().unwrap() > 0.0);
         // Verified in 1000 kinematic trials with the strict push check.
@@ -1438,6 +1453,10 @@ fn design_reports_the_front_and_refuses_bad_values() {
         &["--fences", "0"][..],
         &["--push-speed-max", "nan"][..],
         &["--belt-max", "1e400"][..],
+        &["--margin", "100"][..],
+        &["--margin", "nan"][..],
+        &["--tilt-caps", "0"][..],
+        &["--tilt-caps", "45,90"][..],
     ] {
         let out = onejoc()
             .args(["design", "parts/right_triangle.toml"])
@@ -1461,6 +1480,10 @@ fn design_reports_the_front_and_refuses_bad_values() {
             "3",
             "--pivot",
             "fixed",
+            "--tilt-caps",
+            "30,60",
+            "--margin",
+            "10",
         ])
         .arg("--out")
         .arg(&plan)
@@ -1490,6 +1513,8 @@ fn design_reports_the_front_and_refuses_bad_values() {
             "3",
             "--pivot",
             "fixed",
+            "--tilt-caps",
+            "60",
             "--pick",
             "9",
         ])

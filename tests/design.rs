@@ -2,7 +2,7 @@
 //! every point of the grid, and the front's points against `check`'s
 //! replay and the analysis on their own machines.
 
-use onejoc::design::{Params, evaluate, grid, pareto_front, search};
+use onejoc::design::{Belt, Params, evaluate, grid, pareto_front, search};
 use onejoc::machine::Pivot;
 use onejoc::mechanics::PushFunction;
 use onejoc::part::{Part, load_part};
@@ -73,9 +73,10 @@ fn no_design_of_a_plain_scan_beats_the_front() {
             (4.0 * r, 12.0 * r, 3),
             &[Pivot::Fixed, Pivot::Rolling { radius: 0.25 * r }],
             &[30.0],
+            &[45.0],
         );
         let base = PlanOptions::default();
-        let (ok, _) = search(&parts, &base, &g, belt_max, 2);
+        let (ok, _) = search(&parts, &base, &g, Belt::capped(belt_max), 2);
         let front = pareto_front(&ok);
         assert!(!front.is_empty(), "{names:?}");
         // Each design's belt is the fastest a plain scan finds, to the
@@ -125,8 +126,13 @@ fn no_design_of_a_plain_scan_beats_the_front() {
 fn each_point_of_the_front_is_valid_and_stable_on_its_own_machine() {
     let parts = vec![load("right_triangle")];
     let r = parts[0].0.max_radius();
-    let g = grid((4.0 * r, 12.0 * r, 3), &[Pivot::Fixed], &[30.0, 60.0]);
-    let (ok, _) = search(&parts, &PlanOptions::default(), &g, 60.0, 2);
+    let g = grid(
+        (4.0 * r, 12.0 * r, 3),
+        &[Pivot::Fixed],
+        &[30.0, 60.0],
+        &[45.0],
+    );
+    let (ok, _) = search(&parts, &PlanOptions::default(), &g, Belt::capped(60.0), 2);
     let front = pareto_front(&ok);
     assert!(!front.is_empty());
     for d in &front {
@@ -143,7 +149,109 @@ fn each_point_of_the_front_is_valid_and_stable_on_its_own_machine() {
         // belt 5% faster is past its top (or past the reach).
         let a = analyze(part, pf, &PushStage::of_plan(pf, plan), &d.machine);
         assert!(a.stable, "{:?}", d.params);
-        let again = evaluate(&parts, &PlanOptions::default(), d.params, 60.0).unwrap();
+        let again = evaluate(
+            &parts,
+            &PlanOptions::default(),
+            d.params,
+            Belt::capped(60.0),
+        )
+        .unwrap();
         assert_eq!(again.machine.belt_speed, d.machine.belt_speed);
     }
+}
+
+/// The triangle on a fixed joint, a 217 mm fence, pushes of 60°/s.
+fn triangle_design(tilt_cap_deg: f64) -> Params {
+    Params {
+        fence_length: 217.0,
+        pivot: Pivot::Fixed,
+        push_speed_deg: 60.0,
+        tilt_cap_deg,
+    }
+}
+
+#[test]
+fn a_margin_runs_the_belt_below_the_top_and_every_push_stays_stable() {
+    let parts = vec![load("right_triangle")];
+    let base = PlanOptions::default();
+    let top = evaluate(&parts, &base, triangle_design(45.0), Belt::capped(60.0)).unwrap();
+    let belt = Belt {
+        max: 60.0,
+        margin: 0.1,
+    };
+    let d = evaluate(&parts, &base, triangle_design(45.0), belt).unwrap();
+    // The same top; the machine 10% below it, and stable there.
+    assert_eq!(d.top_belt_speed, top.machine.belt_speed);
+    assert!((d.machine.belt_speed - 0.9 * d.top_belt_speed).abs() < 1e-12);
+    let (part, pf) = &parts[0];
+    let a = analyze(
+        part,
+        pf,
+        &PushStage::of_plan(pf, &d.parts[0].plan),
+        &d.machine,
+    );
+    assert!(a.stable);
+    // A slower belt: the part takes longer.
+    assert!(d.parts_per_minute < top.parts_per_minute);
+}
+
+#[test]
+fn each_tilt_cap_is_kept_by_its_plan() {
+    let parts = vec![load("right_triangle")];
+    for cap in [30.0, 60.0] {
+        let d = evaluate(
+            &parts,
+            &PlanOptions::default(),
+            triangle_design(cap),
+            Belt::capped(60.0),
+        )
+        .unwrap();
+        let plan = &d.parts[0].plan;
+        // The plan was made under the cap (a saved plan carries it), and
+        // no tilt exceeds it.
+        assert_eq!(plan.options.tilt_cap_deg, cap);
+        for st in &plan.stages {
+            assert!(st.tilt_angle.to_degrees() <= cap + 1e-9);
+        }
+        assert!(plan.final_tilt_angle.to_degrees() <= cap + 1e-9);
+    }
+}
+
+#[test]
+fn a_longer_fence_raises_the_binding_push_towards_its_ceiling_and_not_past_it() {
+    let parts = vec![load("right_triangle")];
+    let mut d = evaluate(
+        &parts,
+        &PlanOptions::default(),
+        triangle_design(60.0),
+        Belt::capped(60.0),
+    )
+    .unwrap();
+    assert!(d.limited_by.is_some());
+    onejoc::design::fence_ceiling(&parts, &mut d);
+    let ceiling = d.belt_on_longest_fence.unwrap();
+    // The same plan's band on fences 1, 4, 16 and 64 times as long: each
+    // top at least the last (a longer fence is stabler), none above the
+    // ceiling, the longest within 2% of it.
+    let (part, pf) = &parts[0];
+    let stages = PushStage::of_plan(pf, &d.parts[0].plan);
+    let mut last = 0.0;
+    for f in [1.0, 4.0, 16.0, 64.0] {
+        let m = onejoc::machine::Machine {
+            fence_length: f * d.params.fence_length,
+            ..d.machine.clone()
+        };
+        let top = onejoc::stability::belt_speed_band(part, pf, &stages, &m)
+            .1
+            .unwrap();
+        assert!(top >= last * (1.0 - 1e-6), "fence x{f}: {top} < {last}");
+        assert!(
+            top <= ceiling * (1.0 + 1e-6),
+            "fence x{f}: {top} > {ceiling}"
+        );
+        last = top;
+    }
+    assert!(last >= 0.98 * ceiling, "{last} vs {ceiling}");
+    // The design's own fence is among them: its top is below the ceiling.
+    assert!(d.top_belt_speed <= ceiling * (1.0 + 1e-6));
 }

@@ -196,3 +196,106 @@ fn the_stable_push_picture_shows_the_limiting_push() {
         onejoc::stability::limiting_push(&sq, &spf, &stages, m, None, (20, 10), None).is_none()
     );
 }
+
+#[test]
+fn export_design_draws_every_feeding_design_the_front_and_the_binding_push() {
+    let flags = [
+        "parts/right_triangle.toml",
+        "--fences",
+        "3",
+        "--pivot",
+        "fixed",
+        "--tilt-caps",
+        "60",
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    stdout_of(
+        Command::cargo_bin("onejoc")
+            .unwrap()
+            .arg("export")
+            .args(flags)
+            .args(["--design", "--out"])
+            .arg(dir.path())
+            .output()
+            .unwrap(),
+    );
+    // The same search as `design` reports it.
+    let v: serde_json::Value = serde_json::from_slice(&stdout_of(
+        Command::cargo_bin("onejoc")
+            .unwrap()
+            .arg("design")
+            .args(flags)
+            .arg("--json")
+            .output()
+            .unwrap(),
+    ))
+    .unwrap();
+    let feeding = v["feeding"].as_array().unwrap();
+    let front = v["front"].as_array().unwrap();
+    assert!(!front.is_empty());
+    let svg = std::fs::read_to_string(dir.path().join("design_front.svg")).unwrap();
+    let doc = parse(&svg);
+    let marks = |fill: &str| {
+        doc.descendants()
+            .filter(|n| {
+                (n.has_tag_name("circle") || n.has_tag_name("path"))
+                    && n.attribute("fill") == Some(fill)
+            })
+            .count()
+    };
+    // One grey mark per feeding design (and two in the legend), one
+    // colored per design on the front.
+    assert_eq!(marks("#b0b0b0"), feeding.len() + 2);
+    assert_eq!(marks(onejoc::out::export::front_color()), front.len());
+    // The chosen design, the fastest, in words with its belt.
+    let best = front
+        .iter()
+        .max_by(|a, b| {
+            a["parts_per_minute"]
+                .as_f64()
+                .unwrap()
+                .total_cmp(&b["parts_per_minute"].as_f64().unwrap())
+        })
+        .unwrap();
+    let belt = format!(
+        "belt {:.2} mm/s",
+        best["machine"]["belt_speed"].as_f64().unwrap()
+    );
+    assert!(svg.contains(&belt), "{belt}");
+    // Its binding push pictured: the stage and orientation that limit it.
+    let b = &best["limited_by"][1];
+    let push = std::fs::read_to_string(dir.path().join("design_push.svg")).unwrap();
+    parse(&push);
+    let what = format!("stage {}, ", b["stage"].as_u64().unwrap());
+    let from = format!("from {:.1}°", b["orientation_deg"].as_f64().unwrap());
+    assert!(
+        push.contains(&what) && push.contains(&from),
+        "{what} {from}"
+    );
+}
+
+#[test]
+fn readme_design_pictures_are_current() {
+    let dir = tempfile::tempdir().unwrap();
+    stdout_of(
+        Command::cargo_bin("onejoc")
+            .unwrap()
+            .args(["export", "parts/right_triangle.toml", "--design", "--out"])
+            .arg(dir.path())
+            .output()
+            .unwrap(),
+    );
+    let readme = std::fs::read_to_string("README.md").unwrap();
+    for name in ["design_front.svg", "design_push.svg"] {
+        let fresh = std::fs::read_to_string(dir.path().join(name)).unwrap();
+        let saved = std::fs::read_to_string(format!("assets/design/{name}")).unwrap();
+        assert_eq!(
+            fresh, saved,
+            "assets/design/{name} is stale: rerun tools/update_frames.sh"
+        );
+        assert!(
+            readme.contains(&format!("assets/design/{name}")),
+            "README does not show {name}"
+        );
+    }
+}

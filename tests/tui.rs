@@ -828,7 +828,7 @@ fn a_reloaded_plan_goes_through_the_same_validation_and_the_last_good_one_stays(
 #[test]
 fn the_design_view_shows_the_searchs_fastest_design() {
     use onejoc::design::{
-        BELT_MAX, FENCE_MAX_RADII, PivotSet, pareto_front, search, standard_grid,
+        BELT_MAX, Belt, FENCE_MAX_RADII, PivotSet, TILT_CAPS, pareto_front, search, standard_grid,
     };
     let mut a = app("right_triangle");
     key(&mut a, KeyCode::Char('D'));
@@ -838,8 +838,14 @@ fn the_design_view_shows_the_searchs_fastest_design() {
     let part = load_part(Path::new("parts/right_triangle.toml")).unwrap();
     let pf = onejoc::mechanics::PushFunction::from_part(&part).unwrap();
     let r = part.max_radius();
-    let grid = standard_grid(r, FENCE_MAX_RADII * r, 6, PivotSet::Both, 60.0);
-    let (all, _) = search(&[(part, pf)], &a.opts, &grid, BELT_MAX, 2);
+    let grid = standard_grid(
+        r,
+        (FENCE_MAX_RADII * r, 6),
+        PivotSet::Both,
+        60.0,
+        &TILT_CAPS,
+    );
+    let (all, _) = search(&[(part, pf)], &a.opts, &grid, Belt::capped(BELT_MAX), 2);
     assert_eq!(shown.tried, grid.len());
     assert_eq!(shown.all, all);
     let front = pareto_front(&all);
@@ -865,4 +871,30 @@ fn the_design_view_shows_the_searchs_fastest_design() {
         KeyModifiers::NONE,
     )));
     assert!(a.design_view && fx.is_empty());
+    // u uses it: its machine and tilt cap become the options, the part is
+    // planned on it, and the stable-push view opens on the push that sets
+    // its belt, stable at that belt.
+    key(&mut a, KeyCode::Char('u'));
+    assert_eq!(a.opts.machine, best.machine);
+    assert_eq!(a.opts.tilt_cap_deg, best.params.tilt_cap_deg);
+    assert!(a.push_view && !a.design_view);
+    let (_, b) = best
+        .limited_by
+        .expect("a push limits the triangle's design");
+    let step = a.steps()[a.step];
+    assert_eq!(step.kind, StepKind::Push);
+    assert_eq!(step.stage, Some(b.stage - 1));
+    let frame = render_text(&a, 120, 40);
+    assert!(
+        frame.contains(&format!("from {:.1}°", b.orientation_deg)),
+        "{frame}"
+    );
+    assert!(
+        frame.contains(&format!(
+            "push stable at {}",
+            onejoc::out::machine_speed(best.machine.belt_speed, "mm")
+        )),
+        "{frame}"
+    );
+    assert!(frame.contains("using the design: fence"), "{frame}");
 }

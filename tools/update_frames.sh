@@ -26,3 +26,4 @@ r = re.sub(r"<!-- frame: (\S+) -->\n```text\n(.*?)```\n<!-- /frame -->", fill, r
 open("README.md", "w").write(r)
 PY
 ./target/release/onejoc export parts/right_triangle.toml --out assets/triangle --force > /dev/null
+./target/release/onejoc export parts/right_triangle.toml --design --out assets/design --force > /dev/null

@@ -81,12 +81,12 @@ pub fn check_text(
         s.push_str(&if bad.is_empty() {
             format!(
                 "stable pushes: every push and tilt return is stable at {} {units}/s (top belt speed {top})\n",
-                st.belt_speed
+                super::num(st.belt_speed)
             )
         } else {
             format!(
                 "warning: pushes not stable at {} {units}/s in stage {} (top belt speed {top}; details with --json)\n",
-                st.belt_speed,
+                super::num(st.belt_speed),
                 bad.join(", ")
             )
         });

@@ -3,8 +3,8 @@
 
 use serde::Serialize;
 
+use super::export::{limit_words, pivot_words};
 use crate::design::{Design, Rejected};
-use crate::machine::Pivot;
 use crate::mechanics::PushFunction;
 use crate::part::Part;
 
@@ -13,23 +13,23 @@ use crate::part::Part;
 struct Report<'a> {
     evaluated: usize,
     front: &'a [Design],
+    feeding: &'a [Design],
     rejected: &'a [Rejected],
 }
 
-/// The front and the rejected designs as JSON.
-pub fn json(front: &[Design], rejected: &[Rejected], evaluated: usize) -> String {
+/// The front, every design that feeds the parts (the front's among them)
+/// and the rejected designs as JSON.
+pub fn json(
+    (front, feeding): (&[Design], &[Design]),
+    rejected: &[Rejected],
+    evaluated: usize,
+) -> String {
     super::json(&Report {
         evaluated,
         front,
+        feeding,
         rejected,
     })
-}
-
-fn pivot_words(p: Pivot) -> String {
-    match p {
-        Pivot::Fixed => "fixed".to_string(),
-        Pivot::Rolling { radius } => format!("rolling r {radius:.1}"),
-    }
 }
 
 /// The front as a table, with what limits each design and why designs were
@@ -63,50 +63,45 @@ pub fn text(
             s,
             "no design feeds the parts; on the longest fence tried (--json lists every design):"
         );
-        for r in rejected
-            .iter()
-            .filter(|r| r.params.fence_length == longest)
-            .take(6)
-        {
+        // Each reason once, with how many designs give it.
+        let mut reasons: Vec<(&Rejected, usize)> = Vec::new();
+        for r in rejected.iter().filter(|r| r.params.fence_length == longest) {
+            match reasons.iter_mut().find(|(q, _)| q.reason == r.reason) {
+                Some((_, n)) => *n += 1,
+                None => reasons.push((r, 1)),
+            }
+        }
+        for (r, n) in reasons.iter().take(6) {
             let _ = writeln!(
                 s,
-                "  fence {:.0} mm, {}, push {}°/s: {}",
+                "  fence {:.0} mm, {}, push {}°/s, tilt cap {}°{}: {}",
                 r.params.fence_length,
                 pivot_words(r.params.pivot),
                 r.params.push_speed_deg,
+                r.params.tilt_cap_deg,
+                if *n > 1 {
+                    format!(" (and {} more)", n - 1)
+                } else {
+                    String::new()
+                },
                 r.reason
             );
+        }
+        if reasons.len() > 6 {
+            let _ = writeln!(s, "  ... {} more reasons", reasons.len() - 6);
         }
         return s;
     }
     let _ = writeln!(s);
     let _ = writeln!(
         s,
-        "  {:>8}  {:<16} {:>7}  {:>10}  {:>9}  {:>8}  {:>9}  limited by",
-        "fence", "pivot", "push", "belt", "cycle", "parts/min", "trials"
+        "  {:>8}  {:<16} {:>7}  {:>4}  {:>10}  {:>9}  {:>8}  {:>9}  limited by",
+        "fence", "pivot", "push", "tilt", "belt", "cycle", "parts/min", "trials"
     );
     for d in front {
         let m = &d.machine;
         let cycle = d.parts.iter().map(|p| p.cycle_s).fold(0.0, f64::max);
-        let why = match &d.limited_by {
-            None if d.limit == crate::design::Limit::Reach => {
-                "the reach: a faster belt leaves no plan the machine can execute".to_string()
-            }
-            None => "the belt cap".to_string(),
-            Some((i, b)) => {
-                let what = if b.final_tilt {
-                    "final tilt's return".to_string()
-                } else {
-                    format!("stage {} {}", b.stage, b.motion.as_str())
-                };
-                let who = if parts.len() > 1 {
-                    format!("{}: ", parts[*i].0.name)
-                } else {
-                    String::new()
-                };
-                format!("{who}{what} from {:.1}°", b.orientation_deg)
-            }
-        };
+        let why = limit_words(parts, d);
         // The trials' successes, the worst part's.
         let trials = d
             .parts
@@ -116,10 +111,11 @@ pub fn text(
             .map_or("-".to_string(), |[n, ok]| format!("{ok}/{n}"));
         let _ = writeln!(
             s,
-            "  {:>5.0} mm  {:<16} {:>4.0}°/s  {:>5.2} mm/s  {:>7.1} s  {:>9.2}  {trials:>9}  {why}",
+            "  {:>5.0} mm  {:<16} {:>4.0}°/s  {:>3.0}°  {:>5.2} mm/s  {:>7.1} s  {:>9.2}  {trials:>9}  {why}",
             d.params.fence_length,
             pivot_words(d.params.pivot),
             d.params.push_speed_deg,
+            d.params.tilt_cap_deg,
             m.belt_speed,
             cycle,
             d.parts_per_minute,
@@ -128,6 +124,24 @@ pub fn text(
     let best = front
         .iter()
         .max_by(|a, b| a.parts_per_minute.total_cmp(&b.parts_per_minute));
+    if let Some(b) = best
+        && b.limited_by.is_some()
+        && let Some(ceiling) = b.belt_on_longest_fence
+    {
+        let top = b.top_belt_speed;
+        let why = limit_words(parts, b);
+        if ceiling < 1.25 * top {
+            let _ = writeln!(
+                s,
+                "\na longer fence hardly helps the fastest design's belt: on any fence its plan's {why} is stable only up to {ceiling:.2} mm/s ({top:.2} on this fence): the belt drags the part down the fence once it is steep, so only a slower belt (or a faster push) helps"
+            );
+        } else {
+            let _ = writeln!(
+                s,
+                "\non a longer fence the fastest design's plan could run its belt up to {ceiling:.2} mm/s ({top:.2} on this fence, set by {why})"
+            );
+        }
+    }
     if let Some((longest, faster)) = best.and_then(|b| crate::design::longer_fence_costs(all, b)) {
         let _ = writeln!(
             s,
@@ -139,10 +153,19 @@ pub fn text(
             longest.params.fence_length
         );
     }
+    let d0 = &front[0];
+    let margin = if d0.machine.belt_speed < d0.top_belt_speed {
+        format!(
+            "the belt is {:.0}% below the fastest every push and tilt return is stable at (--margin)",
+            100.0 * (1.0 - d0.machine.belt_speed / d0.top_belt_speed)
+        )
+    } else {
+        "the belt is the fastest every push and tilt return is stable at, no margin: --margin 10 runs it 10% slower".to_string()
+    };
     let _ = writeln!(
         s,
-        "\n(tilts at {}°/s; trials: of 1000 kinematic runs from random starts, every push and return checked strictly; the belt is the fastest every push and tilt return is stable at, no margin: run the machine a little slower)",
-        front[0].machine.tilt_speed_deg
+        "\n(tilts at {}°/s, tilt: the plans' tilt cap; trials: of 1000 kinematic runs from random starts, every push and return checked strictly; {margin})",
+        d0.machine.tilt_speed_deg
     );
     s
 }

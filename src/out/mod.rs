@@ -42,6 +42,33 @@ pub fn speed(v: Option<f64>, units: &str) -> String {
     }
 }
 
+/// A machine's speed for text, to 0.01 without trailing zeros: `20
+/// mm/s`, `8.15 mm/s` (what the user gave stays as given; a found speed is
+/// not printed to 16 digits).
+pub fn machine_speed(v: f64, units: &str) -> String {
+    format!("{} {units}/s", num(v))
+}
+
+/// A speed the user gave or the program found, for text: to 0.01 without
+/// trailing zeros (`20`, `8.15`), to 0.001 below 1, in scientific
+/// notation below 0.01 (a very slow machine stays nonzero).
+pub fn num(v: f64) -> String {
+    let trim = |s: String| {
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    };
+    if v == 0.0 || !v.is_finite() || v.abs() >= 1.0 {
+        trim(format!("{v:.2}"))
+    } else if v.abs() >= 0.01 {
+        trim(format!("{v:.3}"))
+    } else {
+        format!("{v:.2e}")
+    }
+}
+
 /// A top belt speed with the slowest one of its band when a slower belt
 /// fails too (a short fence): `7.30 mm/s (slowest 1.20)`.
 pub fn speed_band(least: f64, top: Option<f64>, units: &str) -> String {
@@ -74,5 +101,20 @@ pub fn label(c: usize) -> String {
         ((b'A' + c as u8) as char).to_string()
     } else {
         format!("#{c}")
+    }
+}
+
+#[cfg(test)]
+mod num_tests {
+    use super::num;
+
+    #[test]
+    fn speeds_print_as_given_or_to_the_hundredth() {
+        assert_eq!(num(20.0), "20");
+        assert_eq!(num(8.151496755042896), "8.15");
+        assert_eq!(num(2.5), "2.5");
+        assert_eq!(num(0.125), "0.125");
+        assert_eq!(num(0.004), "4.00e-3");
+        assert_eq!(num(0.0), "0");
     }
 }

@@ -342,12 +342,12 @@ pub fn stability_warnings(
             Some(if at <= 0.0 {
                 format!(
                     "from {:.3}° the push is not stable at {} {units}/s from its start ({top})",
-                    c.orientation_deg, st.belt_speed
+                    c.orientation_deg, super::num(st.belt_speed)
                 )
             } else {
                 format!(
                     "from {:.3}° the push leaves V_stable {at:.1}° in at {} {units}/s ({top})",
-                    c.orientation_deg, st.belt_speed
+                    c.orientation_deg, super::num(st.belt_speed)
                 )
             })
         })
@@ -357,7 +357,7 @@ pub fn stability_warnings(
                 "from {:.3}° the fence's return from the {:.1}° tilt leaves V_stable at {at:.1}° at {} {units}/s{}",
                 c.orientation_deg,
                 s.tilt_deg,
-                st.belt_speed,
+                super::num(st.belt_speed),
                 c.why_unstable
                     .as_ref()
                     .map_or(String::new(), |w| format!(" ({w})"))
@@ -524,7 +524,7 @@ pub fn plan_text(p: &PlanOut) -> String {
         let _ = writeln!(
             s,
             "stable pushes at belt {} {u}/s, pushes {}°/s, tilt returns {}°/s, fence {:.1} {u}: {}",
-            st.belt_speed,
+            super::num(st.belt_speed),
             st.push_speed_deg,
             st.tilt_speed_deg,
             st.fence_length,
@@ -576,7 +576,7 @@ pub fn plan_text(p: &PlanOut) -> String {
                     b.orientation_deg
                 )
             }),
-            st.belt_speed,
+            super::num(st.belt_speed),
             st.shortest_fence
                 .map_or("none (slow the belt)".to_string(), |f| format!(
                     "{f:.1} {}",
@@ -590,7 +590,7 @@ pub fn plan_text(p: &PlanOut) -> String {
         let _ = writeln!(
             s,
             "cycle time at belt {} mm/s, pushes {}°/s, tilts {}°/s: at most {:.1} s ({:.2} parts/min)",
-            c.machine.belt_speed,
+            super::num(c.machine.belt_speed),
             c.machine.push_speed_deg,
             c.machine.tilt_speed_deg,
             c.total_s,

@@ -229,6 +229,9 @@ pub struct App {
     pub designs: Option<super::model::DesignShown>,
     /// The design search asked for and not yet back.
     design_asked: bool,
+    /// A design was taken (`u`): once its plan is on screen, the step and
+    /// case of the push or return that binds its belt.
+    pending_binding: Option<crate::stability::Binding>,
     /// Which possible orientation of the stage the view shows.
     pub push_case: usize,
     /// The view's picture, for `(stage, orientation index)`, once its job
@@ -290,6 +293,7 @@ impl App {
             design_view: false,
             designs: None,
             design_asked: false,
+            pending_binding: None,
             push_case: 0,
             push_picture: None,
             push_picture_size: (0, 0),
@@ -518,6 +522,9 @@ impl App {
         }
         let stages: Vec<PushStage> = PushStage::of_trace(&self.pf, &shown.trace);
         self.shown = Some(shown);
+        if let Some(b) = self.pending_binding.take() {
+            self.show_binding(b);
+        }
         // A trial on screen is run again on the new plan, and the design
         // view's search for the new part or options.
         let mut fx = self.trial_job();
@@ -1080,6 +1087,7 @@ impl App {
                 self.design_view = !self.design_view;
                 return self.design_job();
             }
+            Action::UseDesign => return self.use_design(),
             Action::PushView => {
                 self.design_view = false;
                 self.push_view = !self.push_view;
@@ -1128,6 +1136,84 @@ impl App {
             self.selected = None;
         }
         vec![]
+    }
+
+    /// `u`: the design view's fastest design becomes the options (its
+    /// machine and tilt cap), the part is planned on it, and the
+    /// stable-push view opens on what binds its belt once the plan is in.
+    fn use_design(&mut self) -> Vec<Effect> {
+        let best = self.designs.as_ref().and_then(|d| {
+            d.front
+                .iter()
+                .max_by(|a, b| a.parts_per_minute.total_cmp(&b.parts_per_minute))
+                .cloned()
+        });
+        let Some(best) = best else {
+            self.say(if !self.design_view {
+                "u uses the design view's fastest design: open the view with D"
+            } else if self.designs.is_none() {
+                "u: the design search has not answered yet"
+            } else {
+                "u: no design feeds the part, nothing to use"
+            });
+            return vec![];
+        };
+        self.explore_if_debugging();
+        self.opts.machine = best.machine.clone();
+        self.opts.tilt_cap_deg = best.params.tilt_cap_deg;
+        self.design_view = false;
+        self.push_view = true;
+        self.push_case = 0;
+        self.push_picture = None;
+        self.pending_binding = best.limited_by.map(|(_, b)| b);
+        let what = match best.limited_by {
+            Some((_, b)) if b.final_tilt => {
+                "the final tilt's return, which sets its belt".to_string()
+            }
+            Some((_, b)) => format!(
+                "stage {}'s {} from {:.1}°, which sets its belt",
+                b.stage,
+                b.motion.as_str(),
+                b.orientation_deg
+            ),
+            None => "the first push (the reach or the cap sets its belt)".to_string(),
+        };
+        self.say(format!(
+            "using the design: fence {:.0} mm, {}, pushes {}°/s, tilt cap {}°, belt {:.2} mm/s ({:.2} parts/min); the stable-push view shows {what}",
+            best.params.fence_length,
+            crate::out::export::pivot_long(best.params.pivot),
+            best.params.push_speed_deg,
+            best.params.tilt_cap_deg,
+            best.machine.belt_speed,
+            best.parts_per_minute
+        ));
+        self.replan()
+    }
+
+    /// Put the cursor on the push (or the final tilt) of binding `b` and
+    /// the stable-push view on its orientation.
+    fn show_binding(&mut self, b: crate::stability::Binding) {
+        let want = |st: &Step| {
+            if b.final_tilt {
+                st.kind == StepKind::FinalTilt
+            } else {
+                st.kind == StepKind::Push && st.stage == Some(b.stage - 1)
+            }
+        };
+        let Some(at) = self.steps().iter().position(want) else {
+            return;
+        };
+        self.go(at);
+        if let Some(k) = self.push_view_stage() {
+            let pf = &self.pf;
+            self.push_case = self
+                .push_view_members(k)
+                .iter()
+                .position(|&j| {
+                    (crate::angle::out_deg(pf.stable[j].angle) - b.orientation_deg).abs() < 1e-6
+                })
+                .unwrap_or(0);
+        }
     }
 
     fn explore_if_debugging(&mut self) {

@@ -251,20 +251,20 @@ impl Job {
             },
             Job::Design(j) => {
                 use crate::design::{
-                    BELT_MAX, FENCE_MAX_RADII, FENCES, PUSH_SPEED_MAX, PivotSet, pareto_front,
-                    search, standard_grid,
+                    BELT_MAX, Belt, FENCE_MAX_RADII, FENCES, PUSH_SPEED_MAX, PivotSet,
+                    default_tilt_caps, pareto_front, search, standard_grid,
                 };
                 // `onejoc design PART`'s defaults.
                 let r = j.part.max_radius();
                 let grid = standard_grid(
                     r,
-                    FENCE_MAX_RADII * r,
-                    FENCES,
+                    (FENCE_MAX_RADII * r, FENCES),
                     PivotSet::Both,
                     PUSH_SPEED_MAX,
+                    &default_tilt_caps(j.opts.tilt_cap_deg),
                 );
                 let parts = [(j.part, j.pf)];
-                let (all, _) = search(&parts, &j.opts, &grid, BELT_MAX, 1);
+                let (all, _) = search(&parts, &j.opts, &grid, Belt::capped(BELT_MAX), 1);
                 let front = pareto_front(&all);
                 JobDone::Design {
                     generation: j.generation,

@@ -70,6 +70,9 @@ pub enum Action {
     NextCase,
     /// Show or hide the design view.
     DesignView,
+    /// Use the design view's fastest design: its machine, a new plan, the
+    /// stable-push view on what binds its belt.
+    UseDesign,
     /// Show or hide a physics trial over the plan's prediction.
     Trial,
     /// The next physics trial.
@@ -335,6 +338,13 @@ pub const KEYS: &[Binding] = &[
         help: "design view: the machines (fence, pivot, push speed, fastest stable belt) that feed this part, parts per minute against fence length, the front highlighted",
         action: Action::DesignView,
         hint: ("D close", &[Hint::DesignView]),
+    },
+    Binding {
+        keys: &[(KeyCode::Char('u'), NONE)],
+        label: "u",
+        help: "design view: use its fastest design (its fence, pivot, push speed, belt and tilt cap become the options, the part is planned on it) and open the stable-push view on the push or tilt return that sets its belt",
+        action: Action::UseDesign,
+        hint: ("u use it", &[Hint::DesignView]),
     },
     Binding {
         keys: &[(KeyCode::Char('t'), NONE)],

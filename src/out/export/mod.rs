@@ -7,6 +7,7 @@
 //! elements, deterministic (tests compare the files byte for byte), with no
 //! plotting dependency.
 
+mod design;
 mod functions;
 mod png;
 mod stable_push;
@@ -14,6 +15,9 @@ mod storyboard;
 
 use std::fmt::Write;
 
+pub use design::design_front_svg;
+pub use design::pivot_long;
+pub(crate) use design::{limit_words, pivot_words};
 pub use functions::{diagram_svg, part_svg, push_svg, radius_svg};
 pub use png::svg_to_png;
 pub use stable_push::stable_push_svg;
@@ -28,6 +32,11 @@ use crate::stability::LimitingPush;
 pub(crate) const PALETTE: [&str; 8] = [
     "#0b7fab", "#c2185b", "#b8860b", "#2e7d32", "#5e35b1", "#d84315", "#00838f", "#6d4c41",
 ];
+
+/// The color of the design front (`export --design`).
+pub fn front_color() -> &'static str {
+    color(0)
+}
 
 pub(crate) fn color(c: usize) -> &'static str {
     PALETTE[c % PALETTE.len()]

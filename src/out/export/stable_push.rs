@@ -116,7 +116,10 @@ pub fn stable_push_svg(part: &Part, lim: &LimitingPush, m: &Machine) -> String {
         ("#2e7d32", format!("top speed {top_txt}")),
         (
             "#c2185b",
-            format!("machine: {} {}/s", m.belt_speed, part.units),
+            format!(
+                "machine: {}",
+                crate::out::machine_speed(m.belt_speed, &part.units)
+            ),
         ),
     ];
     for (n, (curve, (col, name))) in lim.curves.iter().zip(styles.iter()).enumerate() {
@@ -149,14 +152,11 @@ pub fn stable_push_svg(part: &Part, lim: &LimitingPush, m: &Machine) -> String {
     );
     let _ = writeln!(
         s,
-        "<text x=\"300\" y=\"{:.1}\">fence {:.0} {}, {} pivot, pushes {}°/s</text>",
+        "<text x=\"300\" y=\"{:.1}\">fence {:.0} {}, {}, pushes {}°/s</text>",
         oy + ph + 40.0,
         lim.fence,
         part.units,
-        match m.pivot {
-            crate::machine::Pivot::Fixed => "fixed".to_string(),
-            crate::machine::Pivot::Rolling { radius } => format!("rolling (r {radius})"),
-        },
+        super::pivot_long(m.pivot),
         m.push_speed_deg
     );
     s.push_str("</svg>\n");

@@ -95,7 +95,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
         best.machine.belt_speed,
     );
     let title = format!(
-        " design: parts/min against fence ({} of {} feed it) ",
+        " design: parts/min against fence, {}/{} feed it ",
         d.all.len(),
         d.tried
     );

@@ -54,8 +54,8 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
     };
     let top = crate::out::speed_band(pic.least_belt_speed, pic.top_belt_speed, units);
     let mut footer = format!(
-        " {} {units}/s: {verdict} · top {top} ",
-        app.opts.machine.belt_speed
+        " {}: {verdict} · top {top} ",
+        crate::out::machine_speed(app.opts.machine.belt_speed, units)
     );
     // A narrow panel keeps the verdict and the top speed.
     if footer.chars().count() + 2 > area.width as usize {

@@ -273,7 +273,7 @@ fn rows(app: &App, theme: Theme, width: usize) -> Vec<Row> {
         }
         if let (Some(r), Some(all)) = (app.stage_pushes(), &app.pushes) {
             let top = crate::out::speed_band(r.least_belt_speed, r.top_belt_speed, &app.part.units);
-            let belt = format!("{} {}/s", all.belt_speed, app.part.units);
+            let belt = crate::out::machine_speed(all.belt_speed, &app.part.units);
             if r.stable {
                 v.push(row(
                     format!("push stable at {belt} · top {top}"),
