@@ -36,6 +36,7 @@ fn brute_force(parts: &[(Part, PushFunction)], p: Params, belt_max: f64) -> Opti
         for (part, pf) in parts {
             let opts = PlanOptions {
                 machine: m.clone(),
+                tilt_cap_deg: p.tilt_cap_deg,
                 ..Default::default()
             };
             let Ok(PlanOutcome::Plan(plan)) = run(pf, &opts, Which::Auto) else {
@@ -59,9 +60,10 @@ fn brute_force(parts: &[(Part, PushFunction)], p: Params, belt_max: f64) -> Opti
 
 #[test]
 fn no_design_of_a_plain_scan_beats_the_front() {
-    for names in [
-        &["right_triangle"][..],
-        &["rectangle", "right_triangle"][..],
+    // The triangle over two tilt caps; the pair over one.
+    for (names, caps) in [
+        (&["right_triangle"][..], &[45.0, 60.0][..]),
+        (&["rectangle", "right_triangle"][..], &[45.0][..]),
     ] {
         let parts: Vec<(Part, PushFunction)> = names.iter().map(|n| load(n)).collect();
         let r = parts
@@ -73,7 +75,7 @@ fn no_design_of_a_plain_scan_beats_the_front() {
             (4.0 * r, 12.0 * r, 3),
             &[Pivot::Fixed, Pivot::Rolling { radius: 0.25 * r }],
             &[30.0],
-            &[45.0],
+            caps,
         );
         let base = PlanOptions::default();
         let (ok, _) = search(&parts, &base, &g, Belt::capped(belt_max), 2);
