@@ -80,6 +80,10 @@ pub enum Command {
         /// Also show the best robustness of plans up to K stages longer.
         #[arg(long, value_name = "K")]
         extra_stages: Option<usize>,
+        /// Whether the stable-push report runs (`plan`: the plan, its
+        /// tolerances, reach and cycle only, as `batch --analysis plan`).
+        #[arg(long, value_enum, default_value_t = AnalysisArg::Full)]
+        analysis: AnalysisArg,
         /// Replace files that exist (without it, an existing file is an
         /// error and stays as it was).
         #[arg(long)]
@@ -400,13 +404,22 @@ pub enum PivotChoice {
     Both,
 }
 
-/// How much of the analysis `batch` runs.
+/// How much of the analysis `plan` and `batch` run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum AnalysisArg {
     /// The plan and its figures.
     Plan,
     /// The plan and the stable-push report (top belt speed).
     Full,
+}
+
+impl From<AnalysisArg> for onejoc::out::plan::Analysis {
+    fn from(a: AnalysisArg) -> Self {
+        match a {
+            AnalysisArg::Plan => Self::Plan,
+            AnalysisArg::Full => Self::Full,
+        }
+    }
 }
 
 /// Which planner to run.

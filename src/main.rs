@@ -105,12 +105,26 @@ fn run_planner(
 
 /// The saved plan (if `--plan`), and the part it or `PART` names, analysed,
 /// with the part file's digest.
+/// A saved plan's part is loaded at the tolerance it was planned at (the
+/// command line's `--part-tolerance`, set first, still wins).
+fn adopt_tolerance(plan_path: &Path, f: &PlanFile) {
+    if let Some(t) = f.part_tolerance {
+        onejoc::part::file::override_tolerance_from(
+            t,
+            &format!("{}: part_tolerance", plan_path.display()),
+        );
+    }
+}
+
 fn part_and_plan(
     part_arg: Option<&Path>,
     plan_arg: Option<&Path>,
     cmd: &str,
 ) -> Result<(Option<PlanFile>, Part, PushFunction, String), Failure> {
     let saved = plan_arg.map(load_plan).transpose()?;
+    if let (Some(f), Some(pp)) = (&saved, plan_arg) {
+        adopt_tolerance(pp, f);
+    }
     let part_path: PathBuf = match (part_arg, &saved, plan_arg) {
         (Some(p), _, _) => p.to_path_buf(),
         (None, Some(f), Some(pp)) => onejoc::plan::file::part_path_of(pp, &f.part),
@@ -541,10 +555,7 @@ fn batch_cmd(
     };
     // Options out of range are the command line's fault, not every part's.
     args.options().validate().map_err(|e| msg(e.to_string()))?;
-    let analysis = match analysis {
-        AnalysisArg::Plan => out::plan::Analysis::Plan,
-        AnalysisArg::Full => out::plan::Analysis::Full,
-    };
+    let analysis = analysis.into();
     let t = std::time::Instant::now();
     let pb = progress_bar(parts.len(), parts.len() > 1, "parts");
     let next = AtomicUsize::new(0);
@@ -828,7 +839,7 @@ fn write_trajectory(
 fn plan_cmd(
     path: &Path,
     args: &PlanArgs,
-    json: bool,
+    (json, analysis): (bool, out::plan::Analysis),
     out_path: Option<&Path>,
     traj: Option<&Path>,
     rate: f64,
@@ -840,8 +851,7 @@ fn plan_cmd(
     let opts = args.options_for(&part);
     let outcome = run_planner(&pf, &opts, args.planner)?;
     let m = &opts.machine;
-    let (mut rep, trace) =
-        out::plan::planned(&part, &pf, &opts, &outcome, out::plan::Analysis::Full);
+    let (mut rep, trace) = out::plan::planned(&part, &pf, &opts, &outcome, analysis);
     if let Some(k) = extra {
         rep.tradeoff = onejoc::plan::robust::tradeoff(&pf, &opts, k).map(|rows| {
             rows.into_iter()
@@ -874,6 +884,7 @@ fn check_cmd(
     json: bool,
 ) -> Result<ExitCode, Failure> {
     let plan = load_plan(plan_path)?;
+    adopt_tolerance(plan_path, &plan);
     let part_path = match part_override {
         Some(p) => p.to_path_buf(),
         None => onejoc::plan::file::part_path_of(plan_path, &plan.part),
@@ -915,7 +926,10 @@ fn dashboard_init(
     let physics = physics.physics().map_err(msg)?;
     let (saved, plan_error) = match plan_arg {
         Some(p) => match load_plan(p) {
-            Ok(f) => (Some((p.to_path_buf(), f)), None),
+            Ok(f) => {
+                adopt_tolerance(p, &f);
+                (Some((p.to_path_buf(), f)), None)
+            }
             Err(e) => (None, Some(format!("error: {}", e.one_line()))),
         },
         None => (None, None),
@@ -1039,11 +1053,12 @@ fn run(mut cli: Cli) -> Result<ExitCode, Failure> {
             trajectory,
             sample_rate,
             extra_stages,
+            analysis,
             force,
         }) => plan_cmd(
             &part,
             &opts,
-            json,
+            (json, analysis.into()),
             out.as_deref(),
             trajectory.as_deref(),
             sample_rate,

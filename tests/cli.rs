@@ -1531,3 +1531,103 @@ fn design_reports_the_front_and_refuses_bad_values() {
     assert_ne!(out.status.code(), Some(101));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no/such/part.toml"));
 }
+
+#[test]
+fn a_saved_plan_keeps_the_tolerance_it_was_planned_at() {
+    // A rectangle whose long side bends 0.004 mm at the center's foot:
+    // within the default 0.01 mm one flat side (period 180°), exact two
+    // stable edges 0.016° apart (a 4-stage plan at minimum range 0).
+    let dir = tempfile::tempdir().unwrap();
+    let part = dir.path().join("bump.toml");
+    std::fs::write(
+        &part,
+        "name = \"bump\"\nvertices = [[0, 0], [30, -0.004], [60, 0], [60, 30], [0, 30]]\n",
+    )
+    .unwrap();
+    let plan = dir.path().join("bump_plan.toml");
+    let out = onejoc()
+        .args(["plan", "--part-tolerance", "0", "--min-range", "0"])
+        .arg(&part)
+        .arg("--out")
+        .arg(&plan)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let saved = onejoc::plan::file::load_plan(&plan).unwrap();
+    assert_eq!(saved.part_tolerance, Some(0.0));
+    assert_eq!(saved.stages.len(), 4);
+    // `check` loads the part at the plan's tolerance: valid.
+    let out = onejoc().arg("check").arg(&plan).output().unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
+    // The command line's tolerance still wins: at 0.01 mm the two edges
+    // are one, and the plan no longer fits the part.
+    let out = onejoc()
+        .arg("check")
+        .arg(&plan)
+        .args(["--part-tolerance", "0.01"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(3));
+    // A plan file with a hostile tolerance is refused at its line.
+    let text = std::fs::read_to_string(&plan)
+        .unwrap()
+        .replace("part_tolerance = 0.0", "part_tolerance = -1.0");
+    std::fs::write(&plan, text).unwrap();
+    let out = onejoc().arg("check").arg(&plan).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("part_tolerance = -1"), "{err}");
+}
+
+#[test]
+fn plan_analysis_plan_leaves_out_only_the_stable_push_report() {
+    let json = |extra: &[&str]| -> Value {
+        serde_json::from_str(&text_of(
+            onejoc()
+                .args(["plan", "parts/octagon.toml", "--json"])
+                .args(extra),
+        ))
+        .unwrap()
+    };
+    let full = json(&[]);
+    let mut light = json(&["--analysis", "plan"]);
+    assert!(full.get("stable_push").is_some());
+    assert!(light.get("stable_push").is_none());
+    // Everything else is the same plan and figures, but for the stages'
+    // warnings the report adds (the pushes not stable at the belt).
+    let mut full = full;
+    full.as_object_mut().unwrap().remove("stable_push");
+    let stages = |v: &mut Value| -> Vec<Vec<Value>> {
+        v["stages"]
+            .as_array_mut()
+            .unwrap()
+            .iter_mut()
+            .map(|st| {
+                st.as_object_mut()
+                    .unwrap()
+                    .remove("warnings")
+                    .and_then(|w| w.as_array().cloned())
+                    .unwrap_or_default()
+            })
+            .collect()
+    };
+    let (wf, wl) = (stages(&mut full), stages(&mut light));
+    assert_eq!(full, light);
+    for (f, l) in wf.iter().zip(&wl) {
+        assert!(l.iter().all(|w| f.contains(w)), "{l:?} not in {f:?}");
+    }
+    assert!(
+        wf.iter()
+            .flatten()
+            .any(|w| w.as_str().unwrap().contains("not stable at 20 mm/s"))
+    );
+}

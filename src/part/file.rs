@@ -36,14 +36,21 @@ struct PartFile {
     holes: Option<Spanned<Vec<Spanned<Vec<SpannedPoint>>>>>,
 }
 
-/// The command line's `--part-tolerance`, for every part file this process
-/// reads (set once, before the first).
-static TOLERANCE: std::sync::OnceLock<f64> = std::sync::OnceLock::new();
+/// The command line's `--part-tolerance` (or a saved plan's
+/// `part_tolerance`), for every part file this process reads (set once,
+/// before the first), with where it came from.
+static TOLERANCE: std::sync::OnceLock<(f64, String)> = std::sync::OnceLock::new();
 
 /// Make `tol` the geometric tolerance of every part file read from now on
 /// (the command line's `--part-tolerance`); only the first call counts.
 pub fn override_tolerance(tol: f64) {
-    let _ = TOLERANCE.set(tol);
+    override_tolerance_from(tol, "--part-tolerance");
+}
+
+/// [`override_tolerance`], saying where the value comes from (`what`, as
+/// the messages name it: `plans/x.toml: part_tolerance`).
+pub fn override_tolerance_from(tol: f64, what: &str) {
+    let _ = TOLERANCE.set((tol, what.to_string()));
 }
 
 /// A point as written in the file, with its place.
@@ -242,12 +249,13 @@ pub fn parse_part(path: &str, text: &str, default_name: &str) -> Result<Part, Pa
     }
     let r = part.max_radius();
     part.tolerance = super::default_tolerance(&part.units, r).0;
-    if let Some(&v) = TOLERANCE.get() {
+    if let Some((v, what)) = TOLERANCE.get() {
+        let v = *v;
         if v > super::MAX_TOLERANCE_RADII * r {
             return Err(err(
                 None,
                 format!(
-                    "--part-tolerance {v} is more than a tenth of the part's largest radius ({})",
+                    "{what} {v} is more than a tenth of the part's largest radius ({})",
                     crate::out::sig9(r)
                 ),
                 "give the part's geometric tolerance in its units, e.g. --part-tolerance 0.01 (0: exact)",

@@ -40,6 +40,13 @@ pub struct PlanFile {
     /// the saved machine, mm (`check` recomputes it).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reach_margin_mm: Option<f64>,
+    /// The geometric tolerance the part was planned at, in its units
+    /// (dips shallower than it merged; 0: exact). `check`, `simulate`, the
+    /// dashboard and `render` load the part at it, unless
+    /// `--part-tolerance` says otherwise. (Older plans without it: the
+    /// part file's own.)
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub part_tolerance: Option<f64>,
 }
 
 /// One saved stage.
@@ -122,6 +129,7 @@ impl PlanFile {
             reach_margin_mm: super::replay::replay_plan(pf, plan)
                 .reach_margin()
                 .map(|m| (m.margin_mm * 1e6).round() / 1e6),
+            part_tolerance: Some(pf.tolerance),
         }
     }
 
@@ -269,6 +277,15 @@ impl PlanFile {
             return Err(bad(
                 "reach_margin_mm",
                 format!("reach_margin_mm = {r}: a margin is a finite length"),
+                FIX,
+            ));
+        }
+        if let Some(t) = self.part_tolerance
+            && !(t.is_finite() && t >= 0.0)
+        {
+            return Err(bad(
+                "part_tolerance",
+                format!("part_tolerance = {t}: a tolerance is a length >= 0 (0: exact)"),
                 FIX,
             ));
         }
