@@ -263,8 +263,11 @@ impl LowerBound {
     pub fn of(&self, set: &[usize]) -> usize {
         let q = self.q;
         let mut best = self.layers.len().saturating_sub(1);
-        for &b in set {
-            let lb = set.iter().map(|&c| (c + q - b) % q).max().unwrap_or(0) + 1;
+        let k = set.len();
+        for (i, &b) in set.iter().enumerate() {
+            // The arc from b must reach the farthest member CCW: in a
+            // sorted set, the one just before b (cyclically).
+            let lb = (set[(i + k - 1) % k] + q - b) % q + 1;
             // First layer whose longest arc from b covers lb (monotone in n).
             let (mut lo, mut hi) = (0, best);
             if self.layers[hi][b] < lb {
@@ -281,5 +284,61 @@ impl LowerBound {
             best = best.min(lo);
         }
         best
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::part::Part;
+    use crate::part::samples::jittered_ngon;
+
+    /// [`LowerBound::of`] as first written: every member against every
+    /// other for the arc each must cover.
+    fn of_slow(lb: &LowerBound, set: &[usize]) -> usize {
+        let q = lb.q;
+        let mut best = lb.layers.len().saturating_sub(1);
+        for &b in set {
+            let need = set.iter().map(|&c| (c + q - b) % q).max().unwrap_or(0) + 1;
+            if let Some(n) = (0..=best).find(|&n| lb.layers[n][b] >= need) {
+                best = best.min(n);
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn the_lower_bound_takes_each_members_predecessor_as_the_slow_one_takes_all() {
+        let mut compared = 0;
+        for seed in 0..30 {
+            let v = jittered_ngon(5 + seed as usize % 9, 40.0, 0.7, seed);
+            let Ok(part) = Part::new("p", &v, None) else {
+                continue;
+            };
+            let Ok(pf) = PushFunction::from_part(&part) else {
+                continue;
+            };
+            let Some(lb) = LowerBound::new(&pf, &PlanOptions::default()) else {
+                continue;
+            };
+            let q = lb.q;
+            // Every subset for small q, a spread of them otherwise.
+            let masks: Vec<u64> = if q <= 10 {
+                (1..(1u64 << q)).collect()
+            } else {
+                (1..2000u64)
+                    .map(|i| i.wrapping_mul(0x9e37_79b9_7f4a_7c15) >> (64 - q))
+                    .collect()
+            };
+            for m in masks {
+                let set: Vec<usize> = (0..q).filter(|&c| m >> c & 1 == 1).collect();
+                if set.is_empty() {
+                    continue;
+                }
+                assert_eq!(lb.of(&set), of_slow(&lb, &set), "seed {seed} set {set:?}");
+                compared += 1;
+            }
+        }
+        assert!(compared > 1000, "{compared}");
     }
 }

@@ -29,7 +29,7 @@
 //! the simulator fails a trial with the same function.
 
 use std::cell::RefCell;
-use std::f64::consts::FRAC_PI_2;
+use std::f64::consts::{FRAC_PI_2, TAU};
 use std::fmt;
 
 use nalgebra::{Point2, Rotation2, Vector2};
@@ -194,31 +194,73 @@ pub fn landing(pf: &PushFunction, fence: &Fence, j: usize, x: f64, alpha: f64) -
     landing_with(pf, &polar(pf), fence, j, x, alpha, true)
 }
 
-/// A hull vertex about the center: offset, distance, direction.
+/// The hull's vertices about the center in polar form, for the support
+/// function's largest value over an arc of directions in `O(log n)`: their
+/// directions in `[0, 2 pi)`, ascending (a convex hull about an inside
+/// point turns one way), and a range-maximum table of their distances.
 struct Polar {
-    d: Vector2<f64>,
-    n: f64,
-    beta: f64,
+    beta: Vec<f64>,
+    /// `max[k][i]`: the largest distance of vertices `i .. i + 2^k`.
+    max: Vec<Vec<f64>>,
 }
 
-fn polar(pf: &PushFunction) -> Vec<Polar> {
-    pf.hull
+fn polar(pf: &PushFunction) -> Polar {
+    let mut v: Vec<(f64, f64)> = pf
+        .hull
         .iter()
         .map(|p| {
             let d = p - pf.center;
-            Polar {
-                d,
-                n: d.norm(),
-                beta: d.y.atan2(d.x),
-            }
+            (angle::wrap_2pi(d.y.atan2(d.x)), d.norm())
         })
-        .collect()
+        .collect();
+    v.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let beta = v.iter().map(|p| p.0).collect();
+    let mut max = vec![v.iter().map(|p| p.1).collect::<Vec<f64>>()];
+    let mut w = 1;
+    while 2 * w <= v.len() {
+        let last = &max[max.len() - 1];
+        let next = (0..=v.len() - 2 * w)
+            .map(|i| last[i].max(last[i + w]))
+            .collect();
+        max.push(next);
+        w *= 2;
+    }
+    Polar { beta, max }
+}
+
+impl Polar {
+    /// The largest distance of vertices `lo..hi`, or `-inf` when none.
+    fn range_max(&self, lo: usize, hi: usize) -> f64 {
+        if lo >= hi {
+            return f64::NEG_INFINITY;
+        }
+        let k = (usize::BITS - 1 - (hi - lo).leading_zeros()) as usize;
+        self.max[k][lo].max(self.max[k][hi - (1 << k)])
+    }
+
+    /// The largest distance of the vertices whose directions lie in
+    /// `[from, from + width]` (CCW).
+    fn max_within(&self, from: f64, width: f64) -> f64 {
+        let n = self.beta.len();
+        if width >= TAU {
+            return self.range_max(0, n);
+        }
+        let a = angle::wrap_2pi(from);
+        let b = a + width;
+        let lo = self.beta.partition_point(|&x| x < a);
+        if b < TAU {
+            self.range_max(lo, self.beta.partition_point(|&x| x <= b))
+        } else {
+            let hi = self.beta.partition_point(|&x| x <= b - TAU);
+            self.range_max(lo, n).max(self.range_max(0, hi))
+        }
+    }
 }
 
 /// [`landing`] with the hull's polar form computed once.
 fn landing_with(
     pf: &PushFunction,
-    polar: &[Polar],
+    polar: &Polar,
     fence: &Fence,
     j: usize,
     x: f64,
@@ -394,7 +436,7 @@ fn return_meets(
 /// The part's extent along the fence (relative to its center) from relative
 /// orientation `theta` through its catch to the stable edge it ends on: the
 /// orientation sweeps the interval between them within their basin.
-fn catch_extent(pf: &PushFunction, polar: &[Polar], theta: f64) -> (f64, f64) {
+fn catch_extent(pf: &PushFunction, polar: &Polar, theta: f64) -> (f64, f64) {
     let (from, width) = match pf.push_index(theta) {
         Some(j) => {
             let st = &pf.stable[j];
@@ -409,30 +451,20 @@ fn catch_extent(pf: &PushFunction, polar: &[Polar], theta: f64) -> (f64, f64) {
     // At relative orientation phi the world's +x is the part frame's
     // direction phi + pi/2 (DOMAIN.md's theta: the fence's normal in the part
     // frame); the extent is the support function there and opposite.
-    let hi = support_over(polar, from + FRAC_PI_2, width);
-    let lo = -support_over(polar, from - FRAC_PI_2, width);
+    let hi = support_over(pf, polar, from + FRAC_PI_2, width);
+    let lo = -support_over(pf, polar, from - FRAC_PI_2, width);
     (lo, hi)
 }
 
 /// The largest support value of the hull about its center over the
-/// directions `[from, from + width]` (CCW): exact, per vertex (a vertex
-/// whose direction lies in the interval reaches its distance; another one
-/// its projection on the nearer end).
-fn support_over(polar: &[Polar], from: f64, width: f64) -> f64 {
-    let (s0, c0) = from.sin_cos();
-    let (s1, c1) = (from + width).sin_cos();
-    polar
-        .iter()
-        .map(|p| {
-            if p.n == 0.0 {
-                0.0
-            } else if angle::ccw_dist(from, p.beta) <= width {
-                p.n
-            } else {
-                (p.d.x * c0 + p.d.y * s0).max(p.d.x * c1 + p.d.y * s1)
-            }
-        })
-        .fold(f64::NEG_INFINITY, f64::max)
+/// directions `[from, from + width]` (CCW): at an end of the arc, or at a
+/// vertex whose direction lies within it (where the support is the
+/// vertex's distance). `O(log n)`; [`tests::support_over_slow`] is the
+/// per-vertex reference.
+fn support_over(pf: &PushFunction, polar: &Polar, from: f64, width: f64) -> f64 {
+    pf.radius(from)
+        .max(pf.radius(from + width))
+        .max(polar.max_within(from, width))
 }
 
 /// The planner's filter: a push is an action the machine can take from a
@@ -441,7 +473,7 @@ fn support_over(polar: &[Polar], from: f64, width: f64) -> f64 {
 /// pushes repeat across states).
 pub struct ReachRule<'a> {
     pf: &'a PushFunction,
-    polar: Vec<Polar>,
+    polar: Polar,
     fence: Fence,
     cache: RefCell<FxHashMap<(usize, u64), bool>>,
 }
@@ -716,6 +748,59 @@ mod tests {
     use super::*;
     use crate::part::Part;
     use crate::part::samples::jittered_ngon;
+
+    /// The support over an arc, vertex by vertex: a vertex whose direction
+    /// lies in the arc reaches its distance, another one its projection on
+    /// the nearer end (the reference for [`support_over`]).
+    pub(super) fn support_over_slow(pf: &PushFunction, from: f64, width: f64) -> f64 {
+        let (s0, c0) = from.sin_cos();
+        let (s1, c1) = (from + width).sin_cos();
+        pf.hull
+            .iter()
+            .map(|p| {
+                let d = p - pf.center;
+                let n = d.norm();
+                if n == 0.0 {
+                    0.0
+                } else if angle::ccw_dist(from, d.y.atan2(d.x)) <= width {
+                    n
+                } else {
+                    (d.x * c0 + d.y * s0).max(d.x * c1 + d.y * s1)
+                }
+            })
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    #[test]
+    fn the_support_over_an_arc_is_the_vertex_by_vertex_maximum() {
+        let mut checked = 0;
+        for seed in 0..40 {
+            let n = [3, 5, 8, 40, 300][seed as usize % 5];
+            let v = jittered_ngon(n, 40.0, 0.6, seed);
+            let Ok(part) = Part::new("p", &v, None) else {
+                continue;
+            };
+            let Ok(pf) = PushFunction::from_part(&part) else {
+                continue;
+            };
+            let polar = polar(&pf);
+            for i in 0..60 {
+                // Arcs from every quarter of the circle, from a sliver to
+                // more than half of it, some across 0 and 2 pi.
+                let from = -7.0 + 0.37 * i as f64 + 0.011 * seed as f64;
+                for width in [0.0, 1e-3, 0.2, 1.1, 2.5, 3.5, 6.2] {
+                    let fast = support_over(&pf, &polar, from, width);
+                    let slow = support_over_slow(&pf, from, width);
+                    assert!(
+                        (fast - slow).abs() <= 1e-9 * slow.abs().max(1.0),
+                        "seed {seed} from {from} width {width}: {fast} vs {slow}"
+                    );
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 10_000, "{checked}");
+    }
 
     #[test]
     fn the_support_function_is_the_hulls_lowest_point_over_the_fence() {
