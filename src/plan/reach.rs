@@ -274,7 +274,9 @@ fn landing_with(
     let tol = touch_tol(r);
     let center0 = fence.pivot.fence_point(alpha, x, h);
     let rot = Rotation2::new(alpha - FRAC_PI_2 - s);
-    let pts: Vec<Vector2<f64>> = pf.hull.iter().map(|p| rot * (p - pf.center)).collect();
+    // The hull about the center at the release (built only when the
+    // support function cannot settle a step of the return).
+    let pts = || -> Vec<Vector2<f64>> { pf.hull.iter().map(|p| rot * (p - pf.center)).collect() };
     let theta = s - alpha;
     let soft = pf.divergent_clearance(theta).min(rad(SOFT_LANDING_DEG));
     // The hull's reach toward the fence's line at fence angle `a`: its
@@ -306,7 +308,7 @@ fn landing_with(
 }
 
 /// Whether the fence, turning back from `alpha` to 0° at the push speed,
-/// meets the part (hull points `pts` about `center0` at the release)
+/// meets the part (`hull` gives its hull points about `center0` at the release)
 /// drifting down the belt, or leaves it under itself. A part that comes
 /// down onto the fence's face within `soft` (radians) of 0° has landed.
 ///
@@ -321,7 +323,7 @@ fn landing_with(
 fn return_meets(
     fence: &Fence,
     center0: Point2<f64>,
-    pts: &[Vector2<f64>],
+    hull: &dyn Fn() -> Vec<Vector2<f64>>,
     (r, depth): (f64, &dyn Fn(f64) -> f64),
     alpha: f64,
     tol: f64,
@@ -352,7 +354,8 @@ fn return_meets(
     let reach = (center0 - o0).norm() + (v + w * rolling * alpha.abs()) * tp;
     let rate = v + w * (rolling * alpha.abs() + reach);
     let dt = tp / n as f64;
-    let mut uw: Vec<(f64, f64)> = Vec::with_capacity(pts.len());
+    let mut pts: Option<Vec<Vector2<f64>>> = None;
+    let mut uw: Vec<(f64, f64)> = Vec::new();
     // Whether the part was wholly on the fence's face side at the last step.
     let mut above = true;
     let mut k = 1;
@@ -388,6 +391,7 @@ fn return_meets(
         // fence's line crosses it within the fence.
         let (mut wmin, mut wmax) = (f64::INFINITY, f64::NEG_INFINITY);
         let (mut ulo, mut uhi) = (f64::INFINITY, f64::NEG_INFINITY);
+        let pts = pts.get_or_insert_with(hull);
         let m = pts.len();
         uw.clear();
         uw.extend(
@@ -475,16 +479,23 @@ pub struct ReachRule<'a> {
     pf: &'a PushFunction,
     polar: Polar,
     fence: Fence,
+    /// Where the part's center is on the fence, resting on each stable
+    /// edge against the right and the left stop ([`Fence::at_stop`]).
+    at_stop: Vec<[f64; 2]>,
     cache: RefCell<FxHashMap<(usize, u64), bool>>,
 }
 
 impl<'a> ReachRule<'a> {
     /// The rule for `pf` on `fence`.
     pub fn new(pf: &'a PushFunction, fence: Fence) -> ReachRule<'a> {
+        let at_stop = (0..pf.stable.len())
+            .map(|j| [Stop::Right, Stop::Left].map(|st| fence.at_stop(pf, j, st)))
+            .collect();
         ReachRule {
             pf,
             polar: polar(pf),
             fence,
+            at_stop,
             cache: RefCell::new(FxHashMap::default()),
         }
     }
@@ -501,8 +512,10 @@ impl<'a> ReachRule<'a> {
         if let Some(&ok) = self.cache.borrow().get(&key) {
             return ok;
         }
-        let stop = super::tilt_for_push(alpha).stop();
-        let x = self.fence.at_stop(self.pf, j, stop);
+        let x = match super::tilt_for_push(alpha).stop() {
+            Stop::Right => self.at_stop[j][0],
+            Stop::Left => self.at_stop[j][1],
+        };
         let ok = landing_with(self.pf, &self.polar, &self.fence, j, x, alpha, true)
             .miss
             .is_none();
