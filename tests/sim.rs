@@ -489,7 +489,10 @@ fn a_trial_with_a_moved_center_is_checked_on_its_own_part() {
                     theta: std::f64::consts::TAU * (i as f64 + 0.5) / 40.0,
                 };
                 let r = run(&tp, &tpf, &prog, &m, start, &Perturbation::default(), false);
-                r.failure == Some(Failure::UnstablePush)
+                matches!(
+                    r.failure,
+                    Some(Failure::UnstablePush | Failure::UnstableReturn)
+                )
             })
             .count();
         if stable {
@@ -599,7 +602,7 @@ fn a_run_fails_where_the_analysis_says_the_tilt_return_does() {
             continue;
         }
         // Stage 1's tilt: only the orientations the analysis names.
-        assert_eq!(r.failure, Some(onejoc::sim::Failure::UnstablePush));
+        assert_eq!(r.failure, Some(onejoc::sim::Failure::UnstableReturn));
         let what = &r.anomaly.as_ref().unwrap().what;
         assert!(what.contains("return from the tilt"), "{what}");
         assert!(

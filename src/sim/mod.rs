@@ -67,10 +67,12 @@ pub enum Failure {
     CatchTooLong,
     /// The part ended in another orientation than the plan's.
     WrongOrientation,
-    /// A push, or the fence's return from a tilt, left `V_stable`: the
-    /// fence and stop cannot hold the part for
+    /// A push left `V_stable`: the fence and stop cannot hold the part for
     /// every pressure distribution (checked after [`Program::check_pushes`]).
     UnstablePush,
+    /// The fence's return from a tilt left `V_stable` (checked as pushes
+    /// are).
+    UnstableReturn,
     /// Physics: during a push the part left the fence or turned against it
     /// by more than [`physics::SLIP_DEG`].
     SlippedInPush,
@@ -92,7 +94,7 @@ pub enum Failure {
 
 impl Failure {
     /// Every mode, for reports.
-    pub const ALL: [Failure; 13] = [
+    pub const ALL: [Failure; 14] = [
         Failure::StartOnDivergent,
         Failure::CatchOnDivergent,
         Failure::TiltTooSteep,
@@ -100,6 +102,7 @@ impl Failure {
         Failure::CatchTooLong,
         Failure::WrongOrientation,
         Failure::UnstablePush,
+        Failure::UnstableReturn,
         Failure::SlippedInPush,
         Failure::RotatedInTilt,
         Failure::StopContactInTilt,
@@ -132,6 +135,9 @@ impl Failure {
             Failure::UnstablePush => {
                 "the fence and stop cannot hold the part for every pressure distribution: slow the belt below the top belt speed, or see how often it matters with --model physics"
             }
+            Failure::UnstableReturn => {
+                "the fence turning back from a tilt cannot hold the part at its stop for every pressure distribution: a longer fence or a slower tilt (--tilt-speed), or a faster belt (at speed the return is the tilt's own hold); plan shows which motion limits each stage"
+            }
             Failure::SlippedInPush => {
                 "the belt's friction pulled the part off the fence or the stop during the push: slow the belt (towards the top belt speed), or a longer fence"
             }
@@ -163,6 +169,7 @@ impl Failure {
             Failure::CatchTooLong => "catch_too_long",
             Failure::WrongOrientation => "wrong_orientation",
             Failure::UnstablePush => "unstable_push",
+            Failure::UnstableReturn => "unstable_return",
             Failure::SlippedInPush => "slipped_in_push",
             Failure::RotatedInTilt => "rotated_in_tilt",
             Failure::StopContactInTilt => "stop_contact_in_tilt",

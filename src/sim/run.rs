@@ -204,7 +204,7 @@ impl Runner<'_> {
         );
         if c.strict {
             self.ev(at, format!("{what}: the stop cannot hold the part"));
-            return Some((Failure::UnstablePush, at));
+            return Some((Failure::UnstableReturn, at));
         }
         if !self.unguaranteed {
             self.ev(
