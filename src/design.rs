@@ -138,7 +138,7 @@ struct Round {
 /// plan this machine can execute orients, and why.
 fn round(
     parts: &[(Part, PushFunction)],
-    base: &PlanOptions,
+    (base, which): (&PlanOptions, Which),
     m: &Machine,
     belt_max: f64,
 ) -> Result<Round, (usize, String)> {
@@ -154,7 +154,7 @@ fn round(
             machine: m.clone(),
             ..base.clone()
         };
-        let plan = match run(pf, &opts, Which::Auto) {
+        let plan = match run(pf, &opts, which) {
             Ok(PlanOutcome::Plan(p)) => p,
             Ok(PlanOutcome::NotOrientable { reason }) => {
                 return Err((i, format!("not orientable: {reason}")));
@@ -191,8 +191,9 @@ const START: f64 = 1e-2;
 const BISECTIONS: usize = 10;
 
 /// Evaluate one design for `parts` (each with its push function) under
-/// `base` (the planner's options and the machine's other speeds), its belt
-/// capped at `belt_max`: the fastest belt speed at which every part has a
+/// `base` (the planner's options and the machine's other speeds) with
+/// planner `which`, its belt capped at `belt.max` and run `belt.margin`
+/// below its top: the fastest belt speed at which every part has a
 /// plan this machine can execute that is stable there, the plans, the
 /// cycle times; or why there is none.
 ///
@@ -203,22 +204,25 @@ const BISECTIONS: usize = 10;
 /// last speed that worked and that one.
 pub fn evaluate(
     parts: &[(Part, PushFunction)],
-    base: &PlanOptions,
+    (base, which): (&PlanOptions, Which),
     params: Params,
     belt: Belt,
 ) -> Result<Design, Rejected> {
     let belt_max = belt.max;
-    let base = &PlanOptions {
-        tilt_cap_deg: params.tilt_cap_deg,
-        ..base.clone()
-    };
+    let base = (
+        &PlanOptions {
+            tilt_cap_deg: params.tilt_cap_deg,
+            ..base.clone()
+        },
+        which,
+    );
     let reject = |reason: String| Rejected { params, reason };
     let machine_at = |v: f64| Machine {
         belt_speed: v,
         fence_length: params.fence_length,
         pivot: params.pivot,
         push_speed_deg: params.push_speed_deg,
-        ..base.machine.clone()
+        ..base.0.machine.clone()
     };
     let named = |i: usize, why: &str| format!("{}: {why}", parts[i].0.name);
     let mut v = START * belt_max;
@@ -503,7 +507,7 @@ pub fn standard_grid(
 /// feed the parts and the ones rejected, each in the grid's order.
 pub fn search(
     parts: &[(Part, PushFunction)],
-    base: &PlanOptions,
+    base: (&PlanOptions, Which),
     grid: &[Params],
     belt: Belt,
     threads: usize,

@@ -443,7 +443,7 @@ fn design_search(
         max: belt_max,
         margin: ask.margin / 100.0,
     };
-    let (feeding, rejected) = search(&parts, &base, &designs, belt, cores);
+    let (feeding, rejected) = search(&parts, (&base, args.planner.into()), &designs, belt, cores);
     let mut front = pareto_front(&feeding);
     // Each point of the front as `check` and the simulator see it.
     for d in &mut front {

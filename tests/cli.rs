@@ -1631,3 +1631,38 @@ fn plan_analysis_plan_leaves_out_only_the_stable_push_report() {
             .any(|w| w.as_str().unwrap().contains("not stable at 20 mm/s"))
     );
 }
+
+#[test]
+fn design_plans_with_the_planner_asked_for() {
+    let dir = tempfile::tempdir().unwrap();
+    for planner in ["bfs", "robust"] {
+        let plan = dir.path().join(format!("{planner}.toml"));
+        let out = onejoc()
+            .args([
+                "design",
+                "parts/right_triangle.toml",
+                "--fences",
+                "2",
+                "--pivot",
+                "fixed",
+                "--tilt-caps",
+                "45",
+                "--planner",
+                planner,
+            ])
+            .arg("--out")
+            .arg(&plan)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let saved = onejoc::plan::file::load_plan(&plan).unwrap();
+        assert_eq!(
+            serde_json::to_value(saved.planner).unwrap(),
+            Value::from(planner)
+        );
+    }
+}

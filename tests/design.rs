@@ -78,7 +78,7 @@ fn no_design_of_a_plain_scan_beats_the_front() {
             caps,
         );
         let base = PlanOptions::default();
-        let (ok, _) = search(&parts, &base, &g, Belt::capped(belt_max), 2);
+        let (ok, _) = search(&parts, (&base, Which::Auto), &g, Belt::capped(belt_max), 2);
         let front = pareto_front(&ok);
         assert!(!front.is_empty(), "{names:?}");
         // Each design's belt is the fastest a plain scan finds, to the
@@ -134,7 +134,13 @@ fn each_point_of_the_front_is_valid_and_stable_on_its_own_machine() {
         &[30.0, 60.0],
         &[45.0],
     );
-    let (ok, _) = search(&parts, &PlanOptions::default(), &g, Belt::capped(60.0), 2);
+    let (ok, _) = search(
+        &parts,
+        (&PlanOptions::default(), Which::Auto),
+        &g,
+        Belt::capped(60.0),
+        2,
+    );
     let front = pareto_front(&ok);
     assert!(!front.is_empty());
     for d in &front {
@@ -147,13 +153,13 @@ fn each_point_of_the_front_is_valid_and_stable_on_its_own_machine() {
             "{:?}",
             trace.verdict
         );
-        // Every push and return is stable at the design's belt, and a
-        // belt 5% faster is past its top (or past the reach).
+        // Every push and return is stable at the design's belt, and
+        // evaluating the design again finds the same belt.
         let a = analyze(part, pf, &PushStage::of_plan(pf, plan), &d.machine);
         assert!(a.stable, "{:?}", d.params);
         let again = evaluate(
             &parts,
-            &PlanOptions::default(),
+            (&PlanOptions::default(), Which::Auto),
             d.params,
             Belt::capped(60.0),
         )
@@ -176,12 +182,18 @@ fn triangle_design(tilt_cap_deg: f64) -> Params {
 fn a_margin_runs_the_belt_below_the_top_and_every_push_stays_stable() {
     let parts = vec![load("right_triangle")];
     let base = PlanOptions::default();
-    let top = evaluate(&parts, &base, triangle_design(45.0), Belt::capped(60.0)).unwrap();
+    let top = evaluate(
+        &parts,
+        (&base, Which::Auto),
+        triangle_design(45.0),
+        Belt::capped(60.0),
+    )
+    .unwrap();
     let belt = Belt {
         max: 60.0,
         margin: 0.1,
     };
-    let d = evaluate(&parts, &base, triangle_design(45.0), belt).unwrap();
+    let d = evaluate(&parts, (&base, Which::Auto), triangle_design(45.0), belt).unwrap();
     // The same top; the machine 10% below it, and stable there.
     assert_eq!(d.top_belt_speed, top.machine.belt_speed);
     assert!((d.machine.belt_speed - 0.9 * d.top_belt_speed).abs() < 1e-12);
@@ -203,7 +215,7 @@ fn each_tilt_cap_is_kept_by_its_plan() {
     for cap in [30.0, 60.0] {
         let d = evaluate(
             &parts,
-            &PlanOptions::default(),
+            (&PlanOptions::default(), Which::Auto),
             triangle_design(cap),
             Belt::capped(60.0),
         )
@@ -224,7 +236,7 @@ fn a_longer_fence_raises_the_binding_push_towards_its_ceiling_and_not_past_it() 
     let parts = vec![load("right_triangle")];
     let mut d = evaluate(
         &parts,
-        &PlanOptions::default(),
+        (&PlanOptions::default(), Which::Auto),
         triangle_design(60.0),
         Belt::capped(60.0),
     )

@@ -845,7 +845,13 @@ fn the_design_view_shows_the_searchs_fastest_design() {
         60.0,
         &TILT_CAPS,
     );
-    let (all, _) = search(&[(part, pf)], &a.opts, &grid, Belt::capped(BELT_MAX), 2);
+    let (all, _) = search(
+        &[(part, pf)],
+        (&a.opts, onejoc::plan::run::Which::Auto),
+        &grid,
+        Belt::capped(BELT_MAX),
+        2,
+    );
     assert_eq!(shown.tried, grid.len());
     assert_eq!(shown.all, all);
     let front = pareto_front(&all);

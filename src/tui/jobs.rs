@@ -264,7 +264,13 @@ impl Job {
                     &default_tilt_caps(j.opts.tilt_cap_deg),
                 );
                 let parts = [(j.part, j.pf)];
-                let (all, _) = search(&parts, &j.opts, &grid, Belt::capped(BELT_MAX), 1);
+                let (all, _) = search(
+                    &parts,
+                    (&j.opts, crate::plan::run::Which::Auto),
+                    &grid,
+                    Belt::capped(BELT_MAX),
+                    1,
+                );
                 let front = pareto_front(&all);
                 JobDone::Design {
                     generation: j.generation,
