@@ -209,32 +209,64 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
     let Some(lb) = LowerBound::new(pf, opts) else {
         return Err(not());
     };
-    // The shortest length first (the pruned breadth-first search), so that
-    // sets that cannot reach a single orientation in the stages left (by
-    // the minimum-range-0 lower bound) are skipped: exact, and it keeps the
-    // layers small.
+    // The layers, deepened: a target length prunes the sets that cannot
+    // reach one orientation in the stages left (by the minimum-range-0
+    // lower bound), exact, and keeps the layers small. A target too short
+    // finds nothing; the next is the least length a pruned set still
+    // allows (a tight target prunes most), and after a few rounds it
+    // grows by doubling steps too (as the breadth-first search's), so a
+    // part no plan orients costs few rounds. A target at or past the
+    // shortest length gives the same answer: a shortest plan's sets are
+    // within it, the goals are taken at the first layer that has one, and
+    // sets kept beyond the target reach none there.
     let sweeper = Sweeper::new(pf, opts);
-    let target = match super::bfs::plan_bfs_using(pf, opts, &sweeper) {
-        super::bfs::BfsResult::Found(p) => p.stages.len(),
-        super::bfs::BfsResult::Exhausted { .. } => return Err(not()),
-        super::bfs::BfsResult::Cancelled => {
-            return Err(PlanOutcome::SearchLimit {
-                states: 0,
-                reason: super::control::CANCELLED.to_string(),
-            });
-        }
-        super::bfs::BfsResult::Limit { states } => {
-            return Err(PlanOutcome::SearchLimit {
-                states,
-                reason: format!(
-                    "search limit reached after {states} states without a plan; raise --max-states"
-                ),
-            });
-        }
-    };
-    let mut members_buf: Vec<usize> = Vec::with_capacity(q);
-    // Tilt limits per stable edge at each stop, in degrees.
     let limits = tilt_table(pf);
+    let mut target = lb.of(&(0..q).collect::<Vec<_>>());
+    let (mut round, mut step) = (0, 1);
+    loop {
+        match layered(pf, opts, (&sweeper, &lb, &limits), target) {
+            Layered::Found(r) => return r,
+            Layered::Short { cut: Some(next) } => {
+                round += 1;
+                target = if round <= TIGHT_ROUNDS {
+                    next
+                } else {
+                    step *= 2;
+                    next.max(target + step)
+                };
+            }
+            Layered::Short { cut: None } => return Err(not()),
+        }
+    }
+}
+
+/// Rounds of the layered search that take the next target as tight as the
+/// pruned sets allow, before the steps double.
+const TIGHT_ROUNDS: usize = 3;
+
+/// What one deepening of the layered search found.
+// (Called a few times per planning request.)
+#[allow(clippy::large_enum_variant)]
+enum Layered {
+    /// The answer: the plan, or why the search stopped.
+    Found(Result<RobustPlan, PlanOutcome>),
+    /// No plan within the target; the least length a pruned set allows.
+    Short { cut: Option<usize> },
+}
+
+/// The layered search with target length `target`.
+fn layered(
+    pf: &PushFunction,
+    opts: &PlanOptions,
+    (sweeper, lb, limits): (&Sweeper, &LowerBound, &[[f64; 2]]),
+    target: usize,
+) -> Layered {
+    let q = pf.classes();
+    let not = || PlanOutcome::NotOrientable {
+        reason: explain_failure(pf, opts),
+    };
+    let mut cut: Option<usize> = None;
+    let mut members_buf: Vec<usize> = Vec::with_capacity(q);
     let allowed = super::allowed_range(opts);
     let start = ClassSet::full(q);
     let mut nodes = vec![Node {
@@ -260,15 +292,15 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
         let mut next: Vec<usize> = Vec::new();
         for &i in &layer {
             if super::control::checkpoint(1) {
-                return Err(PlanOutcome::SearchLimit {
+                return Layered::Found(Err(PlanOutcome::SearchLimit {
                     states: nodes.len(),
                     reason: super::control::CANCELLED.to_string(),
-                });
+                }));
             }
             state.clear();
             state.extend(nodes[i].set.iter());
             let all = members(pf, &state);
-            let figures = Figures::new(pf, &all, &limits, allowed);
+            let figures = Figures::new(pf, &all, limits, allowed);
             let mut succ: Vec<(f64, [f64; 3], ClassSet)> = Vec::new();
             sweeper.visit_unchecked(&state, |r, alpha, set| {
                 match index.get(set) {
@@ -281,7 +313,9 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
                     None => {
                         members_buf.clear();
                         members_buf.extend(set.iter());
-                        if depth + 1 + lb.of(&members_buf) > target {
+                        let need = depth + 1 + lb.of(&members_buf);
+                        if need > target {
+                            cut = Some(cut.map_or(need, |c| c.min(need)));
                             return;
                         }
                     }
@@ -329,13 +363,13 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
                         });
                         next.push(id);
                         if nodes.len() >= opts.max_states {
-                            return Err(PlanOutcome::SearchLimit {
+                            return Layered::Found(Err(PlanOutcome::SearchLimit {
                                 states: nodes.len(),
                                 reason: format!(
                                     "search limit reached after {} states without a plan; raise --max-states",
                                     nodes.len()
                                 ),
-                            });
+                            }));
                         }
                         id
                     }
@@ -376,7 +410,7 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
                 .map(|&g| nodes[g].count)
                 .sum::<f64>()
                 .min(9_007_199_254_740_992.0);
-            let (g, k) = goals
+            let gk = goals
                 .iter()
                 .flat_map(|&g| (0..nodes[g].frontier.len()).map(move |k| (g, k)))
                 .max_by(|a, b| {
@@ -385,7 +419,11 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
                         &nodes[b.0].frontier[b.1].value,
                     )
                 })
-                .ok_or_else(not)?;
+                .ok_or_else(not);
+            let (g, k) = match gk {
+                Ok(gk) => gk,
+                Err(e) => return Layered::Found(Err(e)),
+            };
             let mut pushes = Vec::new();
             let (mut n, mut e) = (g, k);
             while n != 0 {
@@ -396,16 +434,18 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
             }
             pushes.reverse();
             let value = nodes[g].frontier[k].value;
-            let plan = assemble(pf, &pushes, opts, Planner::Robust).ok_or_else(not)?;
-            return Ok(RobustPlan {
+            let plan = assemble(pf, &pushes, opts, Planner::Robust).ok_or_else(not);
+            return Layered::Found(plan.map(|plan| RobustPlan {
                 plan,
                 robustness: Robustness::of(value),
                 shortest_plans: total,
                 count_exact: !pruned,
-            });
+            }));
         }
+        // Nothing deeper within the target: too short (or, with nothing
+        // pruned, no plan at all).
         if next.is_empty() {
-            return Err(not());
+            return Layered::Short { cut };
         }
         layer = next;
     }
