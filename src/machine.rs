@@ -35,7 +35,12 @@ impl Pivot {
     /// point `u = r a`; turned 180° CCW it has risen `2r` and its middle
     /// moved `pi r` to the right.
     pub fn fence_point(&self, angle: f64, u: f64, w: f64) -> Point2<f64> {
-        let (s, c) = angle.sin_cos();
+        self.fence_point_sc(angle, angle.sin_cos(), u, w)
+    }
+
+    /// [`Pivot::fence_point`] with `angle`'s sine and cosine already
+    /// known (the same value, bit for bit).
+    pub fn fence_point_sc(&self, angle: f64, (s, c): (f64, f64), u: f64, w: f64) -> Point2<f64> {
         let along = Vector2::new(c, s);
         let up = Vector2::new(-s, c);
         match *self {

@@ -21,5 +21,11 @@ for b in bins:
         t = time.perf_counter()
         subprocess.run([b] + cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         ts.append(time.perf_counter() - t)
-    print(f"{b} {' '.join(cmd)}: median {statistics.median(ts):.3f} s "
-          f"(min {min(ts):.3f}, max {max(ts):.3f}, {runs} runs)")
+    m = statistics.median(ts)
+    # Milliseconds to a tenth below a second (a short process is a few).
+    if m < 1.0:
+        print(f"{b} {' '.join(cmd)}: median {m * 1e3:.1f} ms "
+              f"(min {min(ts) * 1e3:.1f}, max {max(ts) * 1e3:.1f}, {runs} runs)")
+    else:
+        print(f"{b} {' '.join(cmd)}: median {m:.3f} s "
+              f"(min {min(ts):.3f}, max {max(ts):.3f}, {runs} runs)")

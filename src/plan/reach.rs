@@ -346,7 +346,7 @@ fn return_meets(
     // The fence's origin and the part's center in its frame at angle `a`.
     let frame = |a: f64, p: Point2<f64>| {
         let (sn, cs) = a.sin_cos();
-        let o = fence.pivot.fence_point(a, 0.0, 0.0);
+        let o = fence.pivot.fence_point_sc(a, (sn, cs), 0.0, 0.0);
         let d = p - o;
         (d.x * cs + d.y * sn, -d.x * sn + d.y * cs, sn, cs)
     };
