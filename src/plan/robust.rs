@@ -189,6 +189,24 @@ fn lex(a: &[f64; 3], b: &[f64; 3]) -> std::cmp::Ordering {
 // Called once per planning request: the size of the error is irrelevant.
 #[allow(clippy::result_large_err)]
 pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, PlanOutcome> {
+    // A budget of work over every round of the deepening (the
+    // breadth-first search's units, for a tenth of the states its exact
+    // search with the reach may visit). Past it the search is a large one:
+    // the breadth-first search, with its own limits and its fallback,
+    // gives the length, and one layered search at it the plan, as before
+    // this deepening; a large search loses at most the budget's time.
+    let budget = (opts.max_states.min(super::bfs::EXACT_REACH_STATES) / 10) as u64
+        * super::bfs::WORK_PER_STATE;
+    plan_robust_within(pf, opts, budget)
+}
+
+/// [`plan_robust`] with the deepening's budget of work `budget`.
+#[allow(clippy::result_large_err)]
+fn plan_robust_within(
+    pf: &PushFunction,
+    opts: &PlanOptions,
+    budget: u64,
+) -> Result<RobustPlan, PlanOutcome> {
     let q = pf.classes();
     if q == 1 {
         let plan =
@@ -223,9 +241,17 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
     let limits = tilt_table(pf);
     let mut target = lb.of(&(0..q).collect::<Vec<_>>());
     let (mut round, mut step) = (0, 1);
+    let mut work = 0u64;
     loop {
-        match layered(pf, opts, (&sweeper, &lb, &limits), target) {
+        match layered(
+            pf,
+            opts,
+            (&sweeper, &lb, &limits),
+            target,
+            (&mut work, budget),
+        ) {
             Layered::Found(r) => return r,
+            Layered::Large => return after_bfs(pf, opts, (&sweeper, &lb, &limits)),
             Layered::Short { cut: Some(next) } => {
                 round += 1;
                 target = if round <= TIGHT_ROUNDS {
@@ -237,6 +263,46 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
             }
             Layered::Short { cut: None } => return Err(not()),
         }
+    }
+}
+
+/// The most robust plan at the length the breadth-first search finds (for
+/// the searches too large to deepen the layered one by).
+// Called once per planning request: the size of the error is irrelevant.
+#[allow(clippy::result_large_err)]
+fn after_bfs(
+    pf: &PushFunction,
+    opts: &PlanOptions,
+    (sweeper, lb, limits): (&Sweeper, &LowerBound, &[[f64; 2]]),
+) -> Result<RobustPlan, PlanOutcome> {
+    let target = match super::bfs::plan_bfs_using(pf, opts, sweeper) {
+        super::bfs::BfsResult::Found(p) => p.stages.len(),
+        super::bfs::BfsResult::Exhausted { .. } => {
+            return Err(PlanOutcome::NotOrientable {
+                reason: explain_failure(pf, opts),
+            });
+        }
+        super::bfs::BfsResult::Cancelled => {
+            return Err(PlanOutcome::SearchLimit {
+                states: 0,
+                reason: super::control::CANCELLED.to_string(),
+            });
+        }
+        super::bfs::BfsResult::Limit { states } => {
+            return Err(PlanOutcome::SearchLimit {
+                states,
+                reason: format!(
+                    "search limit reached after {states} states without a plan; raise --max-states"
+                ),
+            });
+        }
+    };
+    match layered(pf, opts, (sweeper, lb, limits), target, (&mut 0, u64::MAX)) {
+        Layered::Found(r) => r,
+        // (Not reached: the breadth-first search found a plan this long.)
+        Layered::Short { .. } | Layered::Large => Err(PlanOutcome::NotOrientable {
+            reason: explain_failure(pf, opts),
+        }),
     }
 }
 
@@ -252,6 +318,8 @@ enum Layered {
     Found(Result<RobustPlan, PlanOutcome>),
     /// No plan within the target; the least length a pruned set allows.
     Short { cut: Option<usize> },
+    /// The work went past its budget.
+    Large,
 }
 
 /// The layered search with target length `target`.
@@ -260,6 +328,7 @@ fn layered(
     opts: &PlanOptions,
     (sweeper, lb, limits): (&Sweeper, &LowerBound, &[[f64; 2]]),
     target: usize,
+    (work, budget): (&mut u64, u64),
 ) -> Layered {
     let q = pf.classes();
     let not = || PlanOutcome::NotOrientable {
@@ -297,12 +366,19 @@ fn layered(
                     reason: super::control::CANCELLED.to_string(),
                 }));
             }
+            if *work > budget {
+                return Layered::Large;
+            }
             state.clear();
             state.extend(nodes[i].set.iter());
+            // The units the breadth-first search counts: sweep events,
+            // successors, classes bounded, members landed.
+            *work += (state.len() * pf.divergent.len()) as u64;
             let all = members(pf, &state);
             let figures = Figures::new(pf, &all, limits, allowed);
             let mut succ: Vec<(f64, [f64; 3], ClassSet)> = Vec::new();
             sweeper.visit_unchecked(&state, |r, alpha, set| {
+                *work += 1;
                 match index.get(set) {
                     // Sets already reached as early are not on a shortest
                     // plan through this state.
@@ -313,6 +389,7 @@ fn layered(
                     None => {
                         members_buf.clear();
                         members_buf.extend(set.iter());
+                        *work += members_buf.len() as u64;
                         let need = depth + 1 + lb.of(&members_buf);
                         if need > target {
                             cut = Some(cut.map_or(need, |c| c.min(need)));
@@ -320,6 +397,7 @@ fn layered(
                         }
                     }
                 }
+                *work += state.len() as u64;
                 if !sweeper.allowed(&state, alpha) {
                     return;
                 }
@@ -543,5 +621,39 @@ mod tests {
             assert!((a - b).abs() < 1e-9);
         }
         assert!(r.shortest_plans >= 1.0);
+    }
+
+    #[test]
+    fn the_deepened_search_and_the_search_after_the_breadth_first_one_agree() {
+        // No budget: every part goes the breadth-first way at once.
+        let mut compared = 0;
+        for seed in 0..40 {
+            let v = crate::part::samples::jittered_ngon(4 + seed as usize % 7, 40.0, 0.7, seed);
+            let Ok(part) = Part::new("p", &v, None) else {
+                continue;
+            };
+            let Ok(pf) = PushFunction::from_part(&part) else {
+                continue;
+            };
+            for min in [0.0, 5.0] {
+                let opts = PlanOptions {
+                    min_range_deg: min,
+                    ..PlanOptions::default()
+                };
+                let deep = plan_robust(&pf, &opts);
+                let after = plan_robust_within(&pf, &opts, 0);
+                match (deep, after) {
+                    (Ok(a), Ok(b)) => {
+                        assert_eq!(a.plan, b.plan, "seed {seed} min {min}");
+                        assert_eq!(a.robustness, b.robustness);
+                        assert_eq!(a.shortest_plans, b.shortest_plans);
+                        compared += 1;
+                    }
+                    (Err(a), Err(b)) => assert_eq!(a, b, "seed {seed} min {min}"),
+                    (a, b) => panic!("seed {seed} min {min}: {:?} vs {:?}", a.is_ok(), b.is_ok()),
+                }
+            }
+        }
+        assert!(compared > 30, "{compared}");
     }
 }
