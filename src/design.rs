@@ -48,7 +48,7 @@ pub struct Params {
 
 /// The belt a design may run: its cap, and the margin it keeps below the
 /// top speed every push and return is stable at.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Belt {
     /// The fastest belt considered, mm/s.
     pub max: f64,
@@ -401,6 +401,14 @@ pub fn pareto_front(designs: &[Design]) -> Vec<Design> {
         a.params.fence_length == b.params.fence_length && a.parts_per_minute == b.parts_per_minute
     });
     front
+}
+
+/// The design of `front` with the most parts per minute (the one `design
+/// --out`, `export --design` and the dashboard's `u` take by default).
+pub fn fastest(front: &[Design]) -> Option<&Design> {
+    front
+        .iter()
+        .max_by(|a, b| a.parts_per_minute.total_cmp(&b.parts_per_minute))
 }
 
 /// The grid of designs to search: `fences` fence lengths from `fence_min`

@@ -478,9 +478,7 @@ fn chosen_design(
                 front.len()
             ))
         }),
-        None => front
-            .iter()
-            .max_by(|a, b| a.parts_per_minute.total_cmp(&b.parts_per_minute))
+        None => onejoc::design::fastest(front)
             .ok_or_else(|| msg("no design feeds the parts: nothing to save or draw")),
     }
 }

@@ -121,9 +121,7 @@ pub fn text(
             d.parts_per_minute,
         );
     }
-    let best = front
-        .iter()
-        .max_by(|a, b| a.parts_per_minute.total_cmp(&b.parts_per_minute));
+    let best = crate::design::fastest(front);
     if let Some(b) = best
         && b.limited_by.is_some()
         && let Some(ceiling) = b.belt_on_longest_fence

@@ -210,9 +210,7 @@ fn plan_robust_within(
     let q = pf.classes();
     if q == 1 {
         let plan =
-            assemble(pf, &[], opts, Planner::Robust).ok_or_else(|| PlanOutcome::NotOrientable {
-                reason: explain_failure(pf, opts),
-            })?;
+            assemble(pf, &[], opts, Planner::Robust).ok_or_else(|| not_orientable(pf, opts))?;
         let robustness = robustness(pf, &plan);
         return Ok(RobustPlan {
             plan,
@@ -221,9 +219,7 @@ fn plan_robust_within(
             count_exact: true,
         });
     }
-    let not = || PlanOutcome::NotOrientable {
-        reason: explain_failure(pf, opts),
-    };
+    let not = || not_orientable(pf, opts);
     let Some(lb) = LowerBound::new(pf, opts) else {
         return Err(not());
     };
@@ -266,6 +262,13 @@ fn plan_robust_within(
     }
 }
 
+/// "Not orientable", with what would work.
+fn not_orientable(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
+    PlanOutcome::NotOrientable {
+        reason: explain_failure(pf, opts),
+    }
+}
+
 /// The most robust plan at the length the breadth-first search finds (for
 /// the searches too large to deepen the layered one by).
 // Called once per planning request: the size of the error is irrelevant.
@@ -278,9 +281,7 @@ fn after_bfs(
     let target = match super::bfs::plan_bfs_using(pf, opts, sweeper) {
         super::bfs::BfsResult::Found(p) => p.stages.len(),
         super::bfs::BfsResult::Exhausted { .. } => {
-            return Err(PlanOutcome::NotOrientable {
-                reason: explain_failure(pf, opts),
-            });
+            return Err(not_orientable(pf, opts));
         }
         super::bfs::BfsResult::Cancelled => {
             return Err(PlanOutcome::SearchLimit {
@@ -300,9 +301,7 @@ fn after_bfs(
     match layered(pf, opts, (sweeper, lb, limits), target, (&mut 0, u64::MAX)) {
         Layered::Found(r) => r,
         // (Not reached: the breadth-first search found a plan this long.)
-        Layered::Short { .. } | Layered::Large => Err(PlanOutcome::NotOrientable {
-            reason: explain_failure(pf, opts),
-        }),
+        Layered::Short { .. } | Layered::Large => Err(not_orientable(pf, opts)),
     }
 }
 
@@ -331,9 +330,7 @@ fn layered(
     (work, budget): (&mut u64, u64),
 ) -> Layered {
     let q = pf.classes();
-    let not = || PlanOutcome::NotOrientable {
-        reason: explain_failure(pf, opts),
-    };
+    let not = || not_orientable(pf, opts);
     let mut cut: Option<usize> = None;
     let mut members_buf: Vec<usize> = Vec::with_capacity(q);
     let allowed = super::allowed_range(opts);

@@ -1142,12 +1142,10 @@ impl App {
     /// machine and tilt cap), the part is planned on it, and the
     /// stable-push view opens on what binds its belt once the plan is in.
     fn use_design(&mut self) -> Vec<Effect> {
-        let best = self.designs.as_ref().and_then(|d| {
-            d.front
-                .iter()
-                .max_by(|a, b| a.parts_per_minute.total_cmp(&b.parts_per_minute))
-                .cloned()
-        });
+        let best = self
+            .designs
+            .as_ref()
+            .and_then(|d| crate::design::fastest(&d.front).cloned());
         let Some(best) = best else {
             self.say(if !self.design_view {
                 "u uses the design view's fastest design: open the view with D"

@@ -27,11 +27,7 @@ pub fn draw(f: &mut Frame, area: Rect, app: &App, theme: Theme) {
         );
         return;
     };
-    let Some(best) = d
-        .front
-        .iter()
-        .max_by(|a, b| a.parts_per_minute.total_cmp(&b.parts_per_minute))
-    else {
+    let Some(best) = crate::design::fastest(&d.front) else {
         f.render_widget(
             Paragraph::new(TextLine::from(format!(
                 "none of {} designs feeds the part: every push and tilt return stable for every pressure distribution at no belt speed, or no plan the machine can execute (onejoc design PART --json says why)",
