@@ -473,8 +473,9 @@ fn chosen_design(
     match pick {
         Some(n) => front.get(n.wrapping_sub(1)).ok_or_else(|| {
             msg(format!(
-                "--pick {n}: the front has {} designs (1 to {})",
+                "--pick {n}: the front has {} design{} (1 to {})",
                 front.len(),
+                if front.len() == 1 { "" } else { "s" },
                 front.len()
             ))
         }),
