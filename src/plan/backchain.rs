@@ -267,7 +267,8 @@ impl LowerBound {
         for (i, &b) in set.iter().enumerate() {
             // The arc from b must reach the farthest member CCW: in a
             // sorted set, the one just before b (cyclically).
-            let lb = (set[(i + k - 1) % k] + q - b) % q + 1;
+            let p = if i == 0 { set[k - 1] } else { set[i - 1] };
+            let lb = if p >= b { p - b } else { p + q - b } + 1;
             // First layer whose longest arc from b covers lb (monotone in n).
             let (mut lo, mut hi) = (0, best);
             if self.layers[hi][b] < lb {

@@ -29,7 +29,7 @@
 //! the simulator fails a trial with the same function.
 
 use std::cell::RefCell;
-use std::f64::consts::{FRAC_PI_2, TAU};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::fmt;
 
 use nalgebra::{Point2, Rotation2, Vector2};
@@ -199,6 +199,8 @@ pub fn landing(pf: &PushFunction, fence: &Fence, j: usize, x: f64, alpha: f64) -
 /// directions in `[0, 2 pi)`, ascending (a convex hull about an inside
 /// point turns one way), and a range-maximum table of their distances.
 struct Polar {
+    /// The hull's largest distance from the center ([`max_radius`]).
+    rmax: f64,
     beta: Vec<f64>,
     /// `max[k][i]`: the largest distance of vertices `i .. i + 2^k`.
     max: Vec<Vec<f64>>,
@@ -225,7 +227,11 @@ fn polar(pf: &PushFunction) -> Polar {
         max.push(next);
         w *= 2;
     }
-    Polar { beta, max }
+    Polar {
+        rmax: max_radius(pf),
+        beta,
+        max,
+    }
 }
 
 impl Polar {
@@ -265,26 +271,11 @@ fn landing_with(
     j: usize,
     x: f64,
     alpha: f64,
-    skip: bool,
+    fast: bool,
 ) -> ReachLanding {
-    let s = pf.stable[j].angle;
-    let h = pf.radius(s);
     let half = fence.length / 2.0;
-    let r = max_radius(pf);
-    let tol = touch_tol(r);
-    let center0 = fence.pivot.fence_point(alpha, x, h);
-    let rot = Rotation2::new(alpha - FRAC_PI_2 - s);
-    // The hull about the center at the release (built only when the
-    // support function cannot settle a step of the return).
-    let pts = || -> Vec<Vector2<f64>> { pf.hull.iter().map(|p| rot * (p - pf.center)).collect() };
-    let theta = s - alpha;
-    let soft = pf.divergent_clearance(theta).min(rad(SOFT_LANDING_DEG));
-    // The hull's reach toward the fence's line at fence angle `a`: its
-    // support in the part's orientation relative to the fence then.
-    let depth = |a: f64| pf.radius(s - alpha + a);
-    let miss = return_meets(fence, center0, &pts, (r, &depth), alpha, tol, soft, skip);
+    let (miss, xl, theta) = return_of(pf, polar, fence, j, x, alpha, fast);
     let (lo, hi) = catch_extent(pf, polar, theta);
-    let xl = center0.x;
     let extent = (xl + lo, xl + hi);
     let (margin, end) = if half - extent.1 <= extent.0 + half {
         (half - extent.1, Stop::Right)
@@ -307,28 +298,87 @@ fn landing_with(
     }
 }
 
+/// Whether the release lands clear: [`landing_with`]'s verdict, without
+/// the catch's extent when the return goes wrong, or when the part's
+/// circumscribed circle about where it lands lies within the fence (the
+/// extent is within it, by more than the rounding of either).
+fn lands_clear(
+    pf: &PushFunction,
+    polar: &Polar,
+    fence: &Fence,
+    j: usize,
+    x: f64,
+    alpha: f64,
+) -> bool {
+    let half = fence.length / 2.0;
+    let (miss, xl, theta) = return_of(pf, polar, fence, j, x, alpha, true);
+    if miss.is_some() {
+        return false;
+    }
+    let r = polar.rmax;
+    if xl.abs() + r < half - 1e-9 * r {
+        return true;
+    }
+    let (lo, hi) = catch_extent(pf, polar, theta);
+    let extent = (xl + lo, xl + hi);
+    half - extent.1 >= 0.0 && extent.0 + half >= 0.0
+}
+
+/// The release of a part resting on stable edge `j` with its center at `x`
+/// along the fence, pushed by `alpha`, up to its landing: what goes wrong
+/// on the fence's way back ([`return_meets`]), where its center lands along
+/// the fence, and its orientation relative to the fence then.
+fn return_of(
+    pf: &PushFunction,
+    polar: &Polar,
+    fence: &Fence,
+    j: usize,
+    x: f64,
+    alpha: f64,
+    fast: bool,
+) -> (Option<Miss>, f64, f64) {
+    let s = pf.stable[j].angle;
+    let h = pf.radius(s);
+    let r = polar.rmax;
+    let tol = touch_tol(r);
+    let center0 = fence.pivot.fence_point(alpha, x, h);
+    let rot = Rotation2::new(alpha - FRAC_PI_2 - s);
+    // The hull about the center at the release (built only when the
+    // support function cannot settle a step of the return).
+    let pts = || -> Vec<Vector2<f64>> { pf.hull.iter().map(|p| rot * (p - pf.center)).collect() };
+    let theta = s - alpha;
+    let soft = pf.divergent_clearance(theta).min(rad(SOFT_LANDING_DEG));
+    // The hull's reach toward the fence's line at fence angle `a`: its
+    // support in the part's orientation relative to the fence then.
+    let support = |a: f64| pf.radius(s - alpha + a);
+    let miss = return_meets(fence, center0, &pts, (r, &support), alpha, tol, soft, fast);
+    (miss, center0.x, theta)
+}
+
 /// Whether the fence, turning back from `alpha` to 0° at the push speed,
 /// meets the part (`hull` gives its hull points about `center0` at the release)
 /// drifting down the belt, or leaves it under itself. A part that comes
 /// down onto the fence's face within `soft` (radians) of 0° has landed.
 ///
-/// Every step is taken when `skip` is false. With `skip`,
-/// steps where the part's bounding circle cannot have reached the fence's
-/// line yet are passed over: the center's height over the line changes at
-/// most at `v + omega (R |alpha| + D)` (belt `v`, push speed `omega`,
-/// rolling radius `R`, `D` a bound on the center's distance from the
-/// fence's origin over the return), so a gap `g` lasts at least
-/// `g / that` seconds. The answer is the same (a test compares them).
+/// Every step is taken, and the hull's points tested at each, when `fast`
+/// is false: the reference. With `fast`, steps where the part's bounding
+/// circle cannot have reached the fence's line yet are passed over (the
+/// center's height over the line changes at most at
+/// `v + omega (R |alpha| + D)`: belt `v`, push speed `omega`, rolling
+/// radius `R`, `D` a bound on the center's distance from the fence's
+/// origin over the return, so a gap `g` lasts at least `g / that`
+/// seconds), and the support function settles most steps without the
+/// points. The answer is the same (a test compares them).
 #[allow(clippy::too_many_arguments)]
 fn return_meets(
     fence: &Fence,
     center0: Point2<f64>,
     hull: &dyn Fn() -> Vec<Vector2<f64>>,
-    (r, depth): (f64, &dyn Fn(f64) -> f64),
+    (r, support): (f64, &dyn Fn(f64) -> f64),
     alpha: f64,
     tol: f64,
     soft: f64,
-    skip: bool,
+    fast: bool,
 ) -> Option<Miss> {
     let half = fence.length / 2.0;
     let v = fence.belt_speed;
@@ -370,7 +420,7 @@ fn return_meets(
             // Steps the gap surely lasts through (with a margin for
             // rounding) all take this branch with the gap still open.
             let gap = wc - r - tol;
-            let ahead = if skip && gap > 0.0 && rate > 0.0 {
+            let ahead = if fast && gap > 0.0 && rate > 0.0 {
                 (0.9 * gap / (rate * dt)).floor().min(n as f64) as usize
             } else {
                 0
@@ -378,14 +428,44 @@ fn return_meets(
             k += 1 + ahead;
             continue;
         }
-        // The hull's lowest point over the fence's line, from its support
-        // function: clear of the line (with a margin for the rounding
-        // between the two ways of computing it), the hull's points would
-        // say the same (a test compares them).
-        if wc - depth(a) > tol + 1e-9 * r {
+        // The hull's extremes in the fence's frame, from its support
+        // function: its lowest and highest points over the fence's line and
+        // its extent along it. Where they settle the step (each comparison
+        // clear by more than the rounding between the two ways of computing
+        // them), the hull's points would say the same (a test compares
+        // them); the points decide the rest.
+        let eps = 1e-9 * r;
+        let wmin = wc - support(a);
+        if fast && wmin > tol + eps {
             above = true;
             k += 1;
             continue;
+        }
+        if fast {
+            let wmax = wc + support(a + PI);
+            let (umin, umax) = (uc - support(a - FRAC_PI_2), uc + support(a + FRAC_PI_2));
+            let clear = |x: f64, y: f64| (x - y).abs() > eps;
+            let crosses = wmin < -tol && wmax > tol;
+            let settled = clear(wmin, -tol)
+                && clear(wmax, tol)
+                // A crossing's chord lies within the hull's extent: within
+                // the fence's, it is over the fence.
+                && (!crosses || (umax < half - eps && umin > -half + eps))
+                && (k != n || wmax > tol || (clear(umin, half) && clear(umax, -half)));
+            if settled {
+                if crosses {
+                    if above && a.abs() <= soft {
+                        return None;
+                    }
+                    return Some(Miss::Met { fence_deg: deg(a) });
+                }
+                above = wmin >= -tol;
+                if k == n && wmax <= tol && umin < half && umax > -half {
+                    return Some(Miss::Under);
+                }
+                k += 1;
+                continue;
+            }
         }
         // The hull in the fence's frame: the part meets the fence when the
         // fence's line crosses it within the fence.
@@ -473,8 +553,8 @@ fn support_over(pf: &PushFunction, polar: &Polar, from: f64, width: f64) -> f64 
 
 /// The planner's filter: a push is an action the machine can take from a
 /// state only when every orientation the part may be in lands clear.
-/// Evaluations are cached by stable edge and push (the representative
-/// pushes repeat across states).
+/// Verdicts are kept by push, one row of stable edges each (the
+/// representative pushes repeat across states).
 pub struct ReachRule<'a> {
     pf: &'a PushFunction,
     polar: Polar,
@@ -482,7 +562,17 @@ pub struct ReachRule<'a> {
     /// Where the part's center is on the fence, resting on each stable
     /// edge against the right and the left stop ([`Fence::at_stop`]).
     at_stop: Vec<[f64; 2]>,
-    cache: RefCell<FxHashMap<(usize, u64), bool>>,
+    /// Each push's row in `verdicts`.
+    rows: RefCell<FxHashMap<u64, usize>>,
+    /// Per push, per stable edge: not known yet, clear, or not.
+    verdicts: RefCell<Vec<Verdict>>,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Verdict {
+    Unknown,
+    Clear,
+    Missed,
 }
 
 impl<'a> ReachRule<'a> {
@@ -496,7 +586,8 @@ impl<'a> ReachRule<'a> {
             polar: polar(pf),
             fence,
             at_stop,
-            cache: RefCell::new(FxHashMap::default()),
+            rows: RefCell::new(FxHashMap::default()),
+            verdicts: RefCell::new(Vec::new()),
         }
     }
 
@@ -505,31 +596,54 @@ impl<'a> ReachRule<'a> {
         &self.fence
     }
 
-    /// Whether stable edge `j` pushed by `alpha` (from the stop the push
-    /// needs) lands clear.
-    pub fn edge_ok(&self, j: usize, alpha: f64) -> bool {
-        let key = (j, alpha.to_bits());
-        if let Some(&ok) = self.cache.borrow().get(&key) {
-            return ok;
+    /// Push `alpha`'s row of verdicts (a new one of unknowns when first
+    /// asked).
+    fn row(&self, alpha: f64) -> usize {
+        let m = self.pf.stable.len();
+        *self
+            .rows
+            .borrow_mut()
+            .entry(alpha.to_bits())
+            .or_insert_with(|| {
+                let mut v = self.verdicts.borrow_mut();
+                let at = v.len();
+                v.resize(at + m, Verdict::Unknown);
+                at
+            })
+    }
+
+    /// Whether stable edge `j` pushed by `alpha` lands clear, with
+    /// `alpha`'s row at `row`.
+    fn clear_at(&self, row: usize, j: usize, alpha: f64) -> bool {
+        let known = self.verdicts.borrow()[row + j];
+        if known != Verdict::Unknown {
+            return known == Verdict::Clear;
         }
         let x = match super::tilt_for_push(alpha).stop() {
             Stop::Right => self.at_stop[j][0],
             Stop::Left => self.at_stop[j][1],
         };
-        let ok = landing_with(self.pf, &self.polar, &self.fence, j, x, alpha, true)
-            .miss
-            .is_none();
-        self.cache.borrow_mut().insert(key, ok);
+        let ok = lands_clear(self.pf, &self.polar, &self.fence, j, x, alpha);
+        self.verdicts.borrow_mut()[row + j] = if ok { Verdict::Clear } else { Verdict::Missed };
         ok
+    }
+
+    /// Whether stable edge `j` pushed by `alpha` (from the stop the push
+    /// needs) lands clear.
+    pub fn edge_ok(&self, j: usize, alpha: f64) -> bool {
+        self.clear_at(self.row(alpha), j, alpha)
     }
 
     /// Whether every member of the classes in `state` lands clear.
     pub fn ok(&self, state: &[usize], alpha: f64) -> bool {
         let q = self.pf.classes();
         let m = self.pf.stable.len();
-        state
-            .iter()
-            .all(|&c| (c..m).step_by(q.max(1)).all(|j| self.edge_ok(j, alpha)))
+        let row = self.row(alpha);
+        state.iter().all(|&c| {
+            (c..m)
+                .step_by(q.max(1))
+                .all(|j| self.clear_at(row, j, alpha))
+        })
     }
 }
 
@@ -853,9 +967,12 @@ mod tests {
     }
 
     #[test]
-    fn skipping_steps_of_the_return_changes_no_landing() {
-        let mut met = 0;
-        let mut total = 0;
+    fn the_fast_return_changes_no_landing() {
+        // Skipped steps and steps the support function settles against the
+        // reference, which tests the hull's points at every step: every
+        // kind of landing must occur, and on short fences too, where a
+        // crossing's chord runs past a fence end.
+        let mut kinds = [0usize; 4];
         for seed in 0..40u64 {
             let v = jittered_ngon(3 + seed as usize % 9, 30.0, 0.8, seed);
             let Ok(part) = Part::new("p", &v, None) else {
@@ -871,25 +988,37 @@ mod tests {
                     belt_speed: [20.0, 60.0][(seed as usize + k) % 2],
                     ..Machine::default()
                 };
-                let fence = Fence::new(&m, [4.0, 8.0][k] * max_radius(&pf));
                 let polar = polar(&pf);
-                for j in 0..pf.stable.len() {
-                    for i in 0..37 {
-                        let alpha = rad(-180.0 + 10.0 * i as f64 + 0.37);
-                        let stop = crate::plan::tilt_for_push(alpha).stop();
-                        let x = fence.at_stop(&pf, j, stop);
-                        let a = landing_with(&pf, &polar, &fence, j, x, alpha, false);
-                        let b = landing_with(&pf, &polar, &fence, j, x, alpha, true);
-                        assert_eq!(a, b, "seed {seed} edge {j} push {i}");
-                        met += usize::from(matches!(a.miss, Some(Miss::Met { .. })));
-                        total += 1;
+                for length in [2.2, 4.0, 8.0] {
+                    let fence = Fence::new(&m, length * max_radius(&pf));
+                    for j in 0..pf.stable.len() {
+                        for i in 0..37 {
+                            let alpha = rad(-180.0 + 10.0 * i as f64 + 0.37);
+                            let stop = crate::plan::tilt_for_push(alpha).stop();
+                            let x = fence.at_stop(&pf, j, stop);
+                            let a = landing_with(&pf, &polar, &fence, j, x, alpha, false);
+                            let b = landing_with(&pf, &polar, &fence, j, x, alpha, true);
+                            assert_eq!(a, b, "seed {seed} edge {j} push {i} length {length}");
+                            assert_eq!(
+                                lands_clear(&pf, &polar, &fence, j, x, alpha),
+                                a.miss.is_none(),
+                                "seed {seed} edge {j} push {i} length {length}"
+                            );
+                            kinds[match a.miss {
+                                None => 0,
+                                Some(Miss::Met { .. }) => 1,
+                                Some(Miss::Under) => 2,
+                                Some(Miss::OffTheEnd { .. }) => 3,
+                            }] += 1;
+                        }
                     }
                 }
             }
         }
+        let total: usize = kinds.iter().sum();
         assert!(
-            met > total / 20 && met < total,
-            "{met} of {total} met the fence"
+            kinds.iter().all(|&n| n > 0) && kinds[1] > total / 20,
+            "clear, met, under, off the end: {kinds:?}"
         );
     }
 }

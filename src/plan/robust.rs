@@ -238,6 +238,7 @@ fn plan_robust_within(
     let mut target = lb.of(&(0..q).collect::<Vec<_>>());
     let (mut round, mut step) = (0, 1);
     let mut work = 0u64;
+    let mut kept = Expansions::default();
     loop {
         match layered(
             pf,
@@ -245,9 +246,10 @@ fn plan_robust_within(
             (&sweeper, &lb, &limits),
             target,
             (&mut work, budget),
+            &mut kept,
         ) {
             Layered::Found(r) => return r,
-            Layered::Large => return after_bfs(pf, opts, (&sweeper, &lb, &limits)),
+            Layered::Large => return after_bfs(pf, opts, (&sweeper, &lb, &limits), &mut kept),
             Layered::Short { cut: Some(next) } => {
                 round += 1;
                 target = if round <= TIGHT_ROUNDS {
@@ -277,6 +279,7 @@ fn after_bfs(
     pf: &PushFunction,
     opts: &PlanOptions,
     (sweeper, lb, limits): (&Sweeper, &LowerBound, &[[f64; 2]]),
+    kept: &mut Expansions,
 ) -> Result<RobustPlan, PlanOutcome> {
     let target = match super::bfs::plan_bfs_using(pf, opts, sweeper) {
         super::bfs::BfsResult::Found(p) => p.stages.len(),
@@ -298,12 +301,45 @@ fn after_bfs(
             });
         }
     };
-    match layered(pf, opts, (sweeper, lb, limits), target, (&mut 0, u64::MAX)) {
+    match layered(
+        pf,
+        opts,
+        (sweeper, lb, limits),
+        target,
+        (&mut 0, u64::MAX),
+        kept,
+    ) {
         Layered::Found(r) => r,
         // (Not reached: the breadth-first search found a plan this long.)
         Layered::Short { .. } | Layered::Large => Err(not_orientable(pf, opts)),
     }
 }
+
+/// Each expanded set's edges, kept across the rounds of the deepening: a
+/// round's search revisits the sets of the last, and their sweeps, lower
+/// bounds and reach checks do not change.
+#[derive(Default)]
+struct Expansions {
+    /// A set's edges: `edges[start..start + len]`, in sweep order.
+    of: FxHashMap<ClassSet, (usize, usize)>,
+    edges: Vec<Edge>,
+}
+
+/// One valid range of a state: its range, representative push and the set
+/// it leads to, with what has been learned of it.
+struct Edge {
+    range: (f64, f64),
+    alpha: f64,
+    to: ClassSet,
+    /// The lower bound of `to`, once computed.
+    lb: Option<usize>,
+    /// Whether the fence can take the push from the state, once checked.
+    allowed: Option<bool>,
+}
+
+/// The most edges [`Expansions`] keeps (about 56 bytes each): sets
+/// expanded past it are swept again in each round.
+const KEPT_EDGES: usize = 500_000;
 
 /// Rounds of the layered search that take the next target as tight as the
 /// pruned sets allow, before the steps double.
@@ -328,12 +364,14 @@ fn layered(
     (sweeper, lb, limits): (&Sweeper, &LowerBound, &[[f64; 2]]),
     target: usize,
     (work, budget): (&mut u64, u64),
+    kept: &mut Expansions,
 ) -> Layered {
     let q = pf.classes();
     let not = || not_orientable(pf, opts);
     let mut cut: Option<usize> = None;
     let mut members_buf: Vec<usize> = Vec::with_capacity(q);
     let allowed = super::allowed_range(opts);
+    let mut fresh: Vec<Edge> = Vec::new();
     let start = ClassSet::full(q);
     let mut nodes = vec![Node {
         set: start.clone(),
@@ -354,6 +392,11 @@ fn layered(
     // and without it the count of shortest plans is exact.
     let pruned = false;
     let mut state: Vec<usize> = Vec::with_capacity(q);
+    // Buffers reused by every node: its edges, an edge group's Pareto-best
+    // values, the node's frontier values.
+    let mut succ: Vec<(f64, [f64; 3], ClassSet)> = Vec::new();
+    let mut edges: Vec<Entry> = Vec::new();
+    let mut from: Vec<[f64; 3]> = Vec::new();
     loop {
         let mut next: Vec<usize> = Vec::new();
         for &i in &layer {
@@ -373,34 +416,63 @@ fn layered(
             *work += (state.len() * pf.divergent.len()) as u64;
             let all = members(pf, &state);
             let figures = Figures::new(pf, &all, limits, allowed);
-            let mut succ: Vec<(f64, [f64; 3], ClassSet)> = Vec::new();
-            sweeper.visit_unchecked(&state, |r, alpha, set| {
+            succ.clear();
+            // The state's edges: kept from an earlier round, or swept now
+            // (and kept while there is room).
+            let (edges_of, swept) = match kept.of.get(&nodes[i].set) {
+                Some(&(at, len)) => (&mut kept.edges[at..at + len], false),
+                None => {
+                    fresh.clear();
+                    sweeper.visit_unchecked(&state, |range, alpha, set| {
+                        fresh.push(Edge {
+                            range,
+                            alpha,
+                            to: set.clone(),
+                            lb: None,
+                            allowed: None,
+                        })
+                    });
+                    (&mut fresh[..], true)
+                }
+            };
+            for edge in edges_of.iter_mut() {
                 *work += 1;
-                match index.get(set) {
+                match index.get(&edge.to) {
                     // Sets already reached as early are not on a shortest
                     // plan through this state.
-                    Some(&id) if nodes[id].depth <= depth => return,
+                    Some(&id) if nodes[id].depth <= depth => continue,
                     Some(_) => {}
                     // Nor are new sets that cannot reach a single
                     // orientation in the stages left.
                     None => {
-                        members_buf.clear();
-                        members_buf.extend(set.iter());
-                        *work += members_buf.len() as u64;
-                        let need = depth + 1 + lb.of(&members_buf);
+                        *work += edge.to.len() as u64;
+                        let bound = *edge.lb.get_or_insert_with(|| {
+                            members_buf.clear();
+                            members_buf.extend(edge.to.iter());
+                            lb.of(&members_buf)
+                        });
+                        let need = depth + 1 + bound;
                         if need > target {
                             cut = Some(cut.map_or(need, |c| c.min(need)));
-                            return;
+                            continue;
                         }
                     }
                 }
                 *work += state.len() as u64;
-                if !sweeper.allowed(&state, alpha) {
-                    return;
+                if !*edge
+                    .allowed
+                    .get_or_insert_with(|| sweeper.allowed(&state, edge.alpha))
+                {
+                    continue;
                 }
-                let e = figures.of(r, alpha);
-                succ.push((alpha, e, set.clone()));
-            });
+                let e = figures.of(edge.range, edge.alpha);
+                succ.push((edge.alpha, e, edge.to.clone()));
+            }
+            if swept && kept.edges.len() + fresh.len() <= KEPT_EDGES {
+                let at = kept.edges.len();
+                kept.of.insert(nodes[i].set.clone(), (at, fresh.len()));
+                kept.edges.append(&mut fresh);
+            }
             // Edges to the same set from this state: their count, and only
             // their Pareto-best values matter.
             succ.sort_by(|x, y| x.2.cmp(&y.2));
@@ -410,7 +482,7 @@ fn layered(
                 while k1 < succ.len() && succ[k1].2 == succ[k0].2 {
                     k1 += 1;
                 }
-                let mut edges: Vec<Entry> = Vec::new();
+                edges.clear();
                 for (alpha, e, _) in &succ[k0..k1] {
                     insert(
                         &mut edges,
@@ -452,7 +524,8 @@ fn layered(
                 let count =
                     (nodes[id].count + n_edges * nodes[i].count).min(9_007_199_254_740_992.0);
                 nodes[id].count = count;
-                let from: Vec<[f64; 3]> = nodes[i].frontier.iter().map(|f| f.value).collect();
+                from.clear();
+                from.extend(nodes[i].frontier.iter().map(|f| f.value));
                 for (k, v) in from.iter().enumerate() {
                     for e in &edges {
                         let value = [

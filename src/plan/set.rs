@@ -1,16 +1,76 @@
 //! Compact sets of stable orientations (bitsets over symmetry classes).
 
-/// A set of symmetry classes of stable orientations, as a bitset.
-#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
+/// A set of symmetry classes of stable orientations, as a bitset: inline
+/// up to 128 classes (no allocation to copy, hash or compare), boxed
+/// beyond. Sets of one universe share a form; they compare as their words
+/// do, lexicographically.
+#[derive(Debug, Clone)]
 pub struct ClassSet {
-    words: Box<[u64]>,
+    words: Words,
+}
+
+#[derive(Debug, Clone)]
+enum Words {
+    Inline([u64; 2]),
+    Boxed(Box<[u64]>),
+}
+
+impl PartialEq for ClassSet {
+    fn eq(&self, other: &ClassSet) -> bool {
+        match (&self.words, &other.words) {
+            (Words::Inline(a), Words::Inline(b)) => a == b,
+            _ => self.words() == other.words(),
+        }
+    }
+}
+
+impl Eq for ClassSet {}
+
+impl std::hash::Hash for ClassSet {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        for &w in self.words() {
+            state.write_u64(w);
+        }
+    }
+}
+
+impl PartialOrd for ClassSet {
+    fn partial_cmp(&self, other: &ClassSet) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for ClassSet {
+    fn cmp(&self, other: &ClassSet) -> std::cmp::Ordering {
+        match (&self.words, &other.words) {
+            (Words::Inline(a), Words::Inline(b)) => a[0].cmp(&b[0]).then(a[1].cmp(&b[1])),
+            _ => self.words().cmp(other.words()),
+        }
+    }
 }
 
 impl ClassSet {
     /// The empty set over `n` classes.
     pub fn empty(n: usize) -> ClassSet {
-        ClassSet {
-            words: vec![0; n.div_ceil(64).max(1)].into_boxed_slice(),
+        let words = if n <= 128 {
+            Words::Inline([0; 2])
+        } else {
+            Words::Boxed(vec![0; n.div_ceil(64)].into_boxed_slice())
+        };
+        ClassSet { words }
+    }
+
+    fn words(&self) -> &[u64] {
+        match &self.words {
+            Words::Inline(w) => w,
+            Words::Boxed(w) => w,
+        }
+    }
+
+    fn words_mut(&mut self) -> &mut [u64] {
+        match &mut self.words {
+            Words::Inline(w) => w,
+            Words::Boxed(w) => w,
         }
     }
 
@@ -25,51 +85,51 @@ impl ClassSet {
 
     /// Add class `i`.
     pub fn insert(&mut self, i: usize) {
-        if let Some(w) = self.words.get_mut(i / 64) {
+        if let Some(w) = self.words_mut().get_mut(i / 64) {
             *w |= 1 << (i % 64);
         }
     }
 
     /// Remove class `i`.
     pub fn remove(&mut self, i: usize) {
-        if let Some(w) = self.words.get_mut(i / 64) {
+        if let Some(w) = self.words_mut().get_mut(i / 64) {
             *w &= !(1 << (i % 64));
         }
     }
 
     /// Whether class `i` is in the set.
     pub fn contains(&self, i: usize) -> bool {
-        self.words
+        self.words()
             .get(i / 64)
             .is_some_and(|w| w & (1 << (i % 64)) != 0)
     }
 
     /// Whether every class of `self` is in `other` (same universe).
     pub fn is_subset(&self, other: &ClassSet) -> bool {
-        self.words
+        self.words()
             .iter()
-            .zip(other.words.iter())
+            .zip(other.words().iter())
             .all(|(a, b)| a & !b == 0)
     }
 
     /// The first 64 classes as a word.
     pub fn word0(&self) -> u64 {
-        self.words.first().copied().unwrap_or(0)
+        self.words().first().copied().unwrap_or(0)
     }
 
     /// Number of classes in the set.
     pub fn len(&self) -> usize {
-        self.words.iter().map(|w| w.count_ones() as usize).sum()
+        self.words().iter().map(|w| w.count_ones() as usize).sum()
     }
 
     /// Whether the set is empty.
     pub fn is_empty(&self) -> bool {
-        self.words.iter().all(|w| *w == 0)
+        self.words().iter().all(|w| *w == 0)
     }
 
     /// The classes in increasing order.
     pub fn iter(&self) -> impl Iterator<Item = usize> + '_ {
-        self.words.iter().enumerate().flat_map(|(k, &w)| {
+        self.words().iter().enumerate().flat_map(|(k, &w)| {
             let mut w = w;
             std::iter::from_fn(move || {
                 if w == 0 {

@@ -29,8 +29,12 @@ pub struct Sweeper<'a> {
     lo: f64,
     hi: f64,
     min_w: f64,
-    /// For each class, its cut points inside the allowed range, sorted.
-    cuts: Vec<Vec<f64>>,
+    /// Every class's cut points inside the allowed range, with the class,
+    /// in increasing order: a state's events are the ones of its classes,
+    /// already sorted.
+    cuts: Vec<(f64, u32)>,
+    /// Each stable edge's class ([`PushFunction::class_of`]).
+    class: Vec<usize>,
     /// The fence's reach, when the plan must respect it: actions whose
     /// release some possible orientation cannot make are not visited.
     reach: Option<ReachRule<'a>>,
@@ -40,21 +44,19 @@ impl<'a> Sweeper<'a> {
     /// Precompute the cut points of every class.
     pub fn new(pf: &'a PushFunction, opts: &PlanOptions) -> Sweeper<'a> {
         let (lo, hi) = allowed_range(opts);
-        let cuts = (0..pf.classes())
-            .map(|c| {
+        let mut cuts: Vec<(f64, u32)> = (0..pf.classes())
+            .flat_map(|c| {
                 let sa = pf.stable[c].angle;
-                let mut v: Vec<f64> = pf
-                    .divergent
+                pf.divergent
                     .iter()
-                    .map(|d| angle::wrap_pi(sa - d.angle))
-                    .filter(|&x| x > lo && x < hi)
-                    .collect();
-                v.sort_by(f64::total_cmp);
-                v
+                    .map(move |d| (angle::wrap_pi(sa - d.angle), c as u32))
+                    .filter(|&(x, _)| x > lo && x < hi)
             })
             .collect();
+        cuts.sort_by(|a, b| a.0.total_cmp(&b.0));
         Sweeper {
             pf,
+            class: (0..pf.stable.len()).map(|j| pf.class_of(j)).collect(),
             lo,
             hi,
             min_w: rad(opts.min_range_deg),
@@ -103,14 +105,22 @@ impl<'a> Sweeper<'a> {
     /// costly part, and most successors are sets seen before).
     pub fn visit_unchecked(&self, state: &[usize], mut f: impl FnMut((f64, f64), f64, &ClassSet)) {
         let pf = self.pf;
+        let class = &self.class;
         let (lo, hi, min_w) = (self.lo, self.hi, self.min_w);
         let m = pf.stable.len();
         let q = pf.classes();
-        let mut ev: Vec<(f64, u32)> = Vec::with_capacity(state.len() * pf.divergent.len());
+        // The events: each cut point of the state's classes, with the
+        // element's place in `state`.
+        let mut place = vec![u32::MAX; q];
         for (i, &s) in state.iter().enumerate() {
-            ev.extend(self.cuts[s].iter().map(|&c| (c, i as u32)));
+            place[s] = i as u32;
         }
-        ev.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        let ev: Vec<(f64, u32)> = self
+            .cuts
+            .iter()
+            .filter(|c| place[c.1 as usize] != u32::MAX)
+            .map(|&(c, s)| (c, place[s as usize]))
+            .collect();
         // Boundaries of the ranges: lo, distinct event angles, hi. Range k
         // lies between bounds[k] and bounds[k + 1]; the events at bounds[k]
         // are ev[group_start[k]..group_start[k + 1]].
@@ -149,7 +159,7 @@ impl<'a> Sweeper<'a> {
         let mut count = vec![0u32; q];
         let mut set = ClassSet::empty(q);
         for &j in &img {
-            let c = pf.class_of(j);
+            let c = class[j];
             count[c] += 1;
             set.insert(c);
         }
@@ -162,9 +172,14 @@ impl<'a> Sweeper<'a> {
         let mv = |i: u32, up: bool, img: &mut [usize], count: &mut [u32], set: &mut ClassSet| {
             let i = i as usize;
             let old = img[i];
-            let new = if up { (old + 1) % m } else { (old + m - 1) % m };
+            let new = match (up, old) {
+                (true, o) if o + 1 == m => 0,
+                (true, o) => o + 1,
+                (false, 0) => m - 1,
+                (false, o) => o - 1,
+            };
             img[i] = new;
-            let (co, cn) = (pf.class_of(old), pf.class_of(new));
+            let (co, cn) = (class[old], class[new]);
             count[co] -= 1;
             if count[co] == 0 {
                 set.remove(co);
