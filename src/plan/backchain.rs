@@ -246,16 +246,64 @@ pub fn plan_backchain(pf: &PushFunction, opts: &PlanOptions) -> Result<Plan, Bac
 pub struct LowerBound {
     q: usize,
     layers: Vec<Vec<usize>>,
+    /// `first[b * (q + 1) + len]`: the first layer whose longest arc from
+    /// class `b` covers `len` classes (the last layer when none does); for
+    /// up to [`LowerBound::TABLED`] classes (else a binary search over the
+    /// layers finds it).
+    first: Option<Vec<u16>>,
 }
 
 impl LowerBound {
+    /// The most classes whose first layers are tabled (a table of
+    /// `q (q + 1)` entries).
+    pub const TABLED: usize = 1000;
+
     /// The layers for `pf` under the options' push range; `None` when even
     /// minimum range 0 cannot orient the part (then no plan exists at all).
     pub fn new(pf: &PushFunction, opts: &PlanOptions) -> Option<LowerBound> {
         let ar = Arcs::new(pf, opts);
-        layers(&ar)
-            .ok()
-            .map(|layers| LowerBound { q: ar.q, layers })
+        let layers = layers(&ar).ok()?;
+        let q = ar.q;
+        let last = layers.len().saturating_sub(1);
+        let first = (q <= Self::TABLED && last <= usize::from(u16::MAX)).then(|| {
+            let mut first = vec![last as u16; q * (q + 1)];
+            for b in 0..q {
+                // The longest arc from b only grows with the layers.
+                let mut n = 0;
+                for len in 0..=q {
+                    while n < last && layers[n][b] < len {
+                        n += 1;
+                    }
+                    if layers[n][b] >= len {
+                        first[b * (q + 1) + len] = n as u16;
+                    }
+                }
+            }
+            first
+        });
+        Some(LowerBound { q, layers, first })
+    }
+
+    /// The first layer whose longest arc from class `b` covers `len`
+    /// classes, if one does.
+    fn first_layer(&self, b: usize, len: usize) -> Option<usize> {
+        if let Some(first) = &self.first {
+            let n = usize::from(first[b * (self.q + 1) + len]);
+            return (self.layers[n][b] >= len).then_some(n);
+        }
+        let (mut lo, mut hi) = (0, self.layers.len().checked_sub(1)?);
+        if self.layers[hi][b] < len {
+            return None;
+        }
+        while lo < hi {
+            let mid = (lo + hi) / 2;
+            if self.layers[mid][b] >= len {
+                hi = mid;
+            } else {
+                lo = mid + 1;
+            }
+        }
+        Some(lo)
     }
 
     /// Stages needed (with minimum range 0) to collapse `set` (sorted class
@@ -268,21 +316,10 @@ impl LowerBound {
             // The arc from b must reach the farthest member CCW: in a
             // sorted set, the one just before b (cyclically).
             let p = if i == 0 { set[k - 1] } else { set[i - 1] };
-            let lb = if p >= b { p - b } else { p + q - b } + 1;
-            // First layer whose longest arc from b covers lb (monotone in n).
-            let (mut lo, mut hi) = (0, best);
-            if self.layers[hi][b] < lb {
-                continue;
+            let len = if p >= b { p - b } else { p + q - b } + 1;
+            if let Some(n) = self.first_layer(b, len) {
+                best = best.min(n);
             }
-            while lo < hi {
-                let mid = (lo + hi) / 2;
-                if self.layers[mid][b] >= lb {
-                    hi = mid;
-                } else {
-                    lo = mid + 1;
-                }
-            }
-            best = best.min(lo);
         }
         best
     }
@@ -310,6 +347,8 @@ mod tests {
 
     #[test]
     fn the_lower_bound_takes_each_members_predecessor_as_the_slow_one_takes_all() {
+        // Both ways of finding a member's first layer: the table, and the
+        // binary search for parts with too many classes to table.
         let mut compared = 0;
         for seed in 0..30 {
             let v = jittered_ngon(5 + seed as usize % 9, 40.0, 0.7, seed);
@@ -321,6 +360,11 @@ mod tests {
             };
             let Some(lb) = LowerBound::new(&pf, &PlanOptions::default()) else {
                 continue;
+            };
+            assert!(lb.first.is_some());
+            let searched = LowerBound {
+                first: None,
+                ..LowerBound::new(&pf, &PlanOptions::default()).unwrap()
             };
             let q = lb.q;
             // Every subset for small q, a spread of them otherwise.
@@ -336,7 +380,9 @@ mod tests {
                 if set.is_empty() {
                     continue;
                 }
-                assert_eq!(lb.of(&set), of_slow(&lb, &set), "seed {seed} set {set:?}");
+                let slow = of_slow(&lb, &set);
+                assert_eq!(lb.of(&set), slow, "seed {seed} set {set:?}");
+                assert_eq!(searched.of(&set), slow, "seed {seed} set {set:?}");
                 compared += 1;
             }
         }

@@ -403,6 +403,13 @@ fn return_meets(
     let o0 = fence.pivot.fence_point(alpha, 0.0, 0.0);
     let reach = (center0 - o0).norm() + (v + w * rolling * alpha.abs()) * tp;
     let rate = v + w * (rolling * alpha.abs() + reach);
+    // The height's second derivative: with `c` the center and `o` the
+    // fence's origin, the height over the fence's line is
+    // `w = -c_x sin a + c_y cos a + R (1 - cos a)` (`R` the rolling radius,
+    // 0 for a fixed joint), so `w' = s omega (u - R a) - v cos a` (`u` the
+    // center along the fence, `s` the sign of the push) and
+    // `w'' = -omega^2 (w - R) - 2 s omega v sin a`, at most `curve`.
+    let curve = w * w * (reach + rolling) + 2.0 * w * v;
     let dt = tp / n as f64;
     let mut pts: Option<Vec<Vector2<f64>>> = None;
     let mut uw: Vec<(f64, f64)> = Vec::new();
@@ -421,7 +428,11 @@ fn return_meets(
             // rounding) all take this branch with the gap still open.
             let gap = wc - r - tol;
             let ahead = if fast && gap > 0.0 && rate > 0.0 {
-                (0.9 * gap / (rate * dt)).floor().min(n as f64) as usize
+                // By the height's rate, and by its slope and curvature
+                // (`gap + w' tau - curve tau^2 / 2 > 0`): the farther.
+                let slope = alpha.signum() * w * (uc - rolling * a) - v * cs;
+                let bent = lasts(gap - 1e-9 * r, slope, curve);
+                (0.9 * (gap / rate).max(bent) / dt).floor().min(n as f64) as usize
             } else {
                 0
             };
@@ -438,7 +449,15 @@ fn return_meets(
         let wmin = wc - support(a);
         if fast && wmin > tol + eps {
             above = true;
-            k += 1;
+            // Steps the hull's lowest point surely stays above the line
+            // through (by more than the margin): its height has the
+            // center's slope and curvature, less the support's turn, at
+            // most `omega r`.
+            let slope = alpha.signum() * w * (uc - rolling * a) - v * cs - w * r;
+            let ahead = (0.9 * lasts(wmin - tol - 2.0 * eps, slope, curve) / dt)
+                .floor()
+                .min(n as f64) as usize;
+            k += 1 + ahead;
             continue;
         }
         if fast {
@@ -515,6 +534,16 @@ fn return_meets(
         k += 1;
     }
     None
+}
+
+/// How long a gap `gap > 0` surely lasts when it changes at `slope` now
+/// and its rate at most by `curve` a second: the positive root of
+/// `gap + slope t - curve t^2 / 2` (0 without a bound on the curvature).
+fn lasts(gap: f64, slope: f64, curve: f64) -> f64 {
+    if gap <= 0.0 || curve <= 0.0 {
+        return 0.0;
+    }
+    (slope + (slope * slope + 2.0 * curve * gap).sqrt()) / curve
 }
 
 /// The part's extent along the fence (relative to its center) from relative

@@ -238,7 +238,6 @@ fn plan_robust_within(
     let mut target = lb.of(&(0..q).collect::<Vec<_>>());
     let (mut round, mut step) = (0, 1);
     let mut work = 0u64;
-    let mut kept = Expansions::default();
     loop {
         match layered(
             pf,
@@ -246,10 +245,9 @@ fn plan_robust_within(
             (&sweeper, &lb, &limits),
             target,
             (&mut work, budget),
-            &mut kept,
         ) {
             Layered::Found(r) => return r,
-            Layered::Large => return after_bfs(pf, opts, (&sweeper, &lb, &limits), &mut kept),
+            Layered::Large => return after_bfs(pf, opts, (&sweeper, &lb, &limits)),
             Layered::Short { cut: Some(next) } => {
                 round += 1;
                 target = if round <= TIGHT_ROUNDS {
@@ -279,7 +277,6 @@ fn after_bfs(
     pf: &PushFunction,
     opts: &PlanOptions,
     (sweeper, lb, limits): (&Sweeper, &LowerBound, &[[f64; 2]]),
-    kept: &mut Expansions,
 ) -> Result<RobustPlan, PlanOutcome> {
     let target = match super::bfs::plan_bfs_using(pf, opts, sweeper) {
         super::bfs::BfsResult::Found(p) => p.stages.len(),
@@ -301,45 +298,12 @@ fn after_bfs(
             });
         }
     };
-    match layered(
-        pf,
-        opts,
-        (sweeper, lb, limits),
-        target,
-        (&mut 0, u64::MAX),
-        kept,
-    ) {
+    match layered(pf, opts, (sweeper, lb, limits), target, (&mut 0, u64::MAX)) {
         Layered::Found(r) => r,
         // (Not reached: the breadth-first search found a plan this long.)
         Layered::Short { .. } | Layered::Large => Err(not_orientable(pf, opts)),
     }
 }
-
-/// Each expanded set's edges, kept across the rounds of the deepening: a
-/// round's search revisits the sets of the last, and their sweeps, lower
-/// bounds and reach checks do not change.
-#[derive(Default)]
-struct Expansions {
-    /// A set's edges: `edges[start..start + len]`, in sweep order.
-    of: FxHashMap<ClassSet, (usize, usize)>,
-    edges: Vec<Edge>,
-}
-
-/// One valid range of a state: its range, representative push and the set
-/// it leads to, with what has been learned of it.
-struct Edge {
-    range: (f64, f64),
-    alpha: f64,
-    to: ClassSet,
-    /// The lower bound of `to`, once computed.
-    lb: Option<usize>,
-    /// Whether the fence can take the push from the state, once checked.
-    allowed: Option<bool>,
-}
-
-/// The most edges [`Expansions`] keeps (about 56 bytes each): sets
-/// expanded past it are swept again in each round.
-const KEPT_EDGES: usize = 500_000;
 
 /// Rounds of the layered search that take the next target as tight as the
 /// pruned sets allow, before the steps double.
@@ -364,14 +328,12 @@ fn layered(
     (sweeper, lb, limits): (&Sweeper, &LowerBound, &[[f64; 2]]),
     target: usize,
     (work, budget): (&mut u64, u64),
-    kept: &mut Expansions,
 ) -> Layered {
     let q = pf.classes();
     let not = || not_orientable(pf, opts);
     let mut cut: Option<usize> = None;
     let mut members_buf: Vec<usize> = Vec::with_capacity(q);
     let allowed = super::allowed_range(opts);
-    let mut fresh: Vec<Edge> = Vec::new();
     let start = ClassSet::full(q);
     let mut nodes = vec![Node {
         set: start.clone(),
@@ -417,62 +379,33 @@ fn layered(
             let all = members(pf, &state);
             let figures = Figures::new(pf, &all, limits, allowed);
             succ.clear();
-            // The state's edges: kept from an earlier round, or swept now
-            // (and kept while there is room).
-            let (edges_of, swept) = match kept.of.get(&nodes[i].set) {
-                Some(&(at, len)) => (&mut kept.edges[at..at + len], false),
-                None => {
-                    fresh.clear();
-                    sweeper.visit_unchecked(&state, |range, alpha, set| {
-                        fresh.push(Edge {
-                            range,
-                            alpha,
-                            to: set.clone(),
-                            lb: None,
-                            allowed: None,
-                        })
-                    });
-                    (&mut fresh[..], true)
-                }
-            };
-            for edge in edges_of.iter_mut() {
+            sweeper.visit_unchecked(&state, |r, alpha, set| {
                 *work += 1;
-                match index.get(&edge.to) {
+                match index.get(set) {
                     // Sets already reached as early are not on a shortest
                     // plan through this state.
-                    Some(&id) if nodes[id].depth <= depth => continue,
+                    Some(&id) if nodes[id].depth <= depth => return,
                     Some(_) => {}
                     // Nor are new sets that cannot reach a single
                     // orientation in the stages left.
                     None => {
-                        *work += edge.to.len() as u64;
-                        let bound = *edge.lb.get_or_insert_with(|| {
-                            members_buf.clear();
-                            members_buf.extend(edge.to.iter());
-                            lb.of(&members_buf)
-                        });
-                        let need = depth + 1 + bound;
+                        members_buf.clear();
+                        members_buf.extend(set.iter());
+                        *work += members_buf.len() as u64;
+                        let need = depth + 1 + lb.of(&members_buf);
                         if need > target {
                             cut = Some(cut.map_or(need, |c| c.min(need)));
-                            continue;
+                            return;
                         }
                     }
                 }
                 *work += state.len() as u64;
-                if !*edge
-                    .allowed
-                    .get_or_insert_with(|| sweeper.allowed(&state, edge.alpha))
-                {
-                    continue;
+                if !sweeper.allowed(&state, alpha) {
+                    return;
                 }
-                let e = figures.of(edge.range, edge.alpha);
-                succ.push((edge.alpha, e, edge.to.clone()));
-            }
-            if swept && kept.edges.len() + fresh.len() <= KEPT_EDGES {
-                let at = kept.edges.len();
-                kept.of.insert(nodes[i].set.clone(), (at, fresh.len()));
-                kept.edges.append(&mut fresh);
-            }
+                let e = figures.of(r, alpha);
+                succ.push((alpha, e, set.clone()));
+            });
             // Edges to the same set from this state: their count, and only
             // their Pareto-best values matter.
             succ.sort_by(|x, y| x.2.cmp(&y.2));

@@ -97,6 +97,14 @@ impl ClassSet {
         }
     }
 
+    /// Put class `i` in the set or take it out (without a branch).
+    pub fn assign(&mut self, i: usize, present: bool) {
+        if let Some(w) = self.words_mut().get_mut(i / 64) {
+            let bit = 1 << (i % 64);
+            *w = (*w & !bit) | (bit * u64::from(present));
+        }
+    }
+
     /// Whether class `i` is in the set.
     pub fn contains(&self, i: usize) -> bool {
         self.words()

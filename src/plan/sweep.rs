@@ -115,12 +115,16 @@ impl<'a> Sweeper<'a> {
         for (i, &s) in state.iter().enumerate() {
             place[s] = i as u32;
         }
-        let ev: Vec<(f64, u32)> = self
-            .cuts
-            .iter()
-            .filter(|c| place[c.1 as usize] != u32::MAX)
-            .map(|&(c, s)| (c, place[s as usize]))
-            .collect();
+        // (Written without a branch: membership is a coin toss to the
+        // processor.)
+        let mut ev: Vec<(f64, u32)> = vec![(0.0, 0); self.cuts.len() + 1];
+        let mut len = 0;
+        for &(c, s) in &self.cuts {
+            let i = place[s as usize];
+            ev[len] = (c, i);
+            len += usize::from(i != u32::MAX);
+        }
+        ev.truncate(len);
         // Boundaries of the ranges: lo, distinct event angles, hi. Range k
         // lies between bounds[k] and bounds[k + 1]; the events at bounds[k]
         // are ev[group_start[k]..group_start[k + 1]].
@@ -181,9 +185,7 @@ impl<'a> Sweeper<'a> {
             img[i] = new;
             let (co, cn) = (class[old], class[new]);
             count[co] -= 1;
-            if count[co] == 0 {
-                set.remove(co);
-            }
+            set.assign(co, count[co] != 0);
             count[cn] += 1;
             set.insert(cn);
         };
