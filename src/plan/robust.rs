@@ -238,6 +238,7 @@ fn plan_robust_within(
     let mut target = lb.of(&(0..q).collect::<Vec<_>>());
     let (mut round, mut step) = (0, 1);
     let mut work = 0u64;
+    let mut memo = BoundMemo::new(q);
     loop {
         match layered(
             pf,
@@ -245,9 +246,10 @@ fn plan_robust_within(
             (&sweeper, &lb, &limits),
             target,
             (&mut work, budget),
+            &mut memo,
         ) {
             Layered::Found(r) => return r,
-            Layered::Large => return after_bfs(pf, opts, (&sweeper, &lb, &limits)),
+            Layered::Large => return after_bfs(pf, opts, (&sweeper, &lb, &limits), &mut memo),
             Layered::Short { cut: Some(next) } => {
                 round += 1;
                 target = if round <= TIGHT_ROUNDS {
@@ -277,6 +279,7 @@ fn after_bfs(
     pf: &PushFunction,
     opts: &PlanOptions,
     (sweeper, lb, limits): (&Sweeper, &LowerBound, &[[f64; 2]]),
+    memo: &mut BoundMemo,
 ) -> Result<RobustPlan, PlanOutcome> {
     let target = match super::bfs::plan_bfs_using(pf, opts, sweeper) {
         super::bfs::BfsResult::Found(p) => p.stages.len(),
@@ -298,10 +301,89 @@ fn after_bfs(
             });
         }
     };
-    match layered(pf, opts, (sweeper, lb, limits), target, (&mut 0, u64::MAX)) {
+    match layered(
+        pf,
+        opts,
+        (sweeper, lb, limits),
+        target,
+        (&mut 0, u64::MAX),
+        memo,
+    ) {
         Layered::Found(r) => r,
         // (Not reached: the breadth-first search found a plan this long.)
         Layered::Short { .. } | Layered::Large => Err(not_orientable(pf, opts)),
+    }
+}
+
+/// The layered search's node of each set: a table over every set when the
+/// part has at most [`DENSE_CLASSES`] classes (a set is its bits), a hash
+/// map otherwise.
+enum SetIndex {
+    Dense(Vec<u32>),
+    Hashed(FxHashMap<ClassSet, usize>),
+}
+
+/// The most classes whose sets [`SetIndex`] and the lower bounds' memo
+/// table (`2^q` entries).
+const DENSE_CLASSES: usize = 16;
+
+impl SetIndex {
+    fn new(q: usize) -> SetIndex {
+        if q <= DENSE_CLASSES {
+            SetIndex::Dense(vec![u32::MAX; 1 << q])
+        } else {
+            SetIndex::Hashed(FxHashMap::default())
+        }
+    }
+
+    fn get(&self, set: &ClassSet) -> Option<usize> {
+        match self {
+            SetIndex::Dense(t) => {
+                let id = t[set.word0() as usize];
+                (id != u32::MAX).then_some(id as usize)
+            }
+            SetIndex::Hashed(m) => m.get(set).copied(),
+        }
+    }
+
+    fn insert(&mut self, set: &ClassSet, id: usize) {
+        match self {
+            SetIndex::Dense(t) => t[set.word0() as usize] = id as u32,
+            SetIndex::Hashed(m) => {
+                m.insert(set.clone(), id);
+            }
+        }
+    }
+}
+
+/// The lower bound of each set, computed once over every round: a table
+/// of `2^q` entries for at most [`DENSE_CLASSES`] classes (`u16::MAX`: not
+/// yet), none otherwise.
+struct BoundMemo(Vec<u16>);
+
+impl BoundMemo {
+    fn new(q: usize) -> BoundMemo {
+        BoundMemo(if q <= DENSE_CLASSES {
+            vec![u16::MAX; 1 << q]
+        } else {
+            Vec::new()
+        })
+    }
+
+    /// The lower bound of `set` (`members`: a buffer for its classes).
+    fn of(&mut self, lb: &LowerBound, set: &ClassSet, members: &mut Vec<usize>) -> usize {
+        let mut compute = || {
+            members.clear();
+            members.extend(set.iter());
+            lb.of(members)
+        };
+        let Some(slot) = self.0.get_mut(set.word0() as usize) else {
+            return compute();
+        };
+        if *slot == u16::MAX {
+            *slot = compute().min(usize::from(u16::MAX - 1)) as u16;
+        }
+        usize::from(*slot)
     }
 }
 
@@ -328,6 +410,7 @@ fn layered(
     (sweeper, lb, limits): (&Sweeper, &LowerBound, &[[f64; 2]]),
     target: usize,
     (work, budget): (&mut u64, u64),
+    memo: &mut BoundMemo,
 ) -> Layered {
     let q = pf.classes();
     let not = || not_orientable(pf, opts);
@@ -346,8 +429,8 @@ fn layered(
         }],
         count: 1.0,
     }];
-    let mut index: FxHashMap<ClassSet, usize> = FxHashMap::default();
-    index.insert(start, 0);
+    let mut index = SetIndex::new(q);
+    index.insert(&start, 0);
     let mut layer = vec![0usize];
     let mut depth = 0;
     // No pruning by dominance between sets: it made the search slower here,
@@ -384,15 +467,13 @@ fn layered(
                 match index.get(set) {
                     // Sets already reached as early are not on a shortest
                     // plan through this state.
-                    Some(&id) if nodes[id].depth <= depth => return,
+                    Some(id) if nodes[id].depth <= depth => return,
                     Some(_) => {}
                     // Nor are new sets that cannot reach a single
                     // orientation in the stages left.
                     None => {
-                        members_buf.clear();
-                        members_buf.extend(set.iter());
-                        *work += members_buf.len() as u64;
-                        let need = depth + 1 + lb.of(&members_buf);
+                        *work += set.len() as u64;
+                        let need = depth + 1 + memo.of(lb, set, &mut members_buf);
                         if need > target {
                             cut = Some(cut.map_or(need, |c| c.min(need)));
                             return;
@@ -431,10 +512,10 @@ fn layered(
                 let n_edges = (k1 - k0) as f64;
                 k0 = k1;
                 let id = match index.get(&set) {
-                    Some(&id) => id,
+                    Some(id) => id,
                     None => {
                         let id = nodes.len();
-                        index.insert(set.clone(), id);
+                        index.insert(&set, id);
                         nodes.push(Node {
                             set,
                             depth: depth + 1,
