@@ -76,7 +76,11 @@ impl BySize {
             let tw = !t.word0();
             (2..size).any(|k| {
                 seen += self.words[k].len() as u64;
-                self.words[k].iter().any(|w| w & tw == 0)
+                // In blocks without an early exit inside, which the
+                // compiler turns into vector instructions.
+                let mut blocks = self.words[k].chunks_exact(32);
+                blocks.any(|b| b.iter().fold(false, |acc, w| acc | (w & tw == 0)))
+                    || blocks.remainder().iter().any(|w| w & tw == 0)
             })
         } else {
             (2..size).any(|k| {
