@@ -191,7 +191,29 @@ fn touch_tol(r: f64) -> f64 {
 /// the part drifts down, lands and is caught. `pf` is the part's (true)
 /// push function.
 pub fn landing(pf: &PushFunction, fence: &Fence, j: usize, x: f64, alpha: f64) -> ReachLanding {
-    landing_with(pf, &polar(pf), fence, j, x, alpha, true)
+    Lander::new(pf).landing(fence, j, x, alpha)
+}
+
+/// [`landing`] for many releases of one part: what they share (the hull's
+/// polar form, `O(n log n)` to build) is built once.
+pub struct Lander<'a> {
+    pf: &'a PushFunction,
+    polar: Polar,
+}
+
+impl<'a> Lander<'a> {
+    /// The landings of the part whose push function is `pf`.
+    pub fn new(pf: &'a PushFunction) -> Lander<'a> {
+        Lander {
+            pf,
+            polar: polar(pf),
+        }
+    }
+
+    /// [`landing`].
+    pub fn landing(&self, fence: &Fence, j: usize, x: f64, alpha: f64) -> ReachLanding {
+        landing_with(self.pf, &self.polar, fence, j, x, alpha, true)
+    }
 }
 
 /// The hull's vertices about the center in polar form, for the support

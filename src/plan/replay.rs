@@ -489,6 +489,7 @@ pub fn replay(
 ) -> Trace {
     let initial: Vec<usize> = (0..pf.classes()).collect();
     let allowed = (rad(push_range_deg[0]), rad(push_range_deg[1]));
+    let lander = fence.map(|_| reach::Lander::new(pf));
     let mut first: Option<Break> = None;
     let note = |b: Break, first: &mut Option<Break>| {
         if first.is_none() {
@@ -597,11 +598,13 @@ pub fn replay(
         after.sort_unstable();
         after.dedup();
         // Each release to its landing, on the machine's fence.
-        let landings: Vec<(usize, ReachLanding)> = fence.map_or_else(Vec::new, |f| {
-            all.iter()
-                .map(|&j| (j, landing_on(pf, f, j, stop, cmd.push)))
-                .collect()
-        });
+        let landings: Vec<(usize, ReachLanding)> = match (fence, &lander) {
+            (Some(f), Some(l)) => all
+                .iter()
+                .map(|&j| (j, l.landing(f, j, f.at_stop(pf, j, stop), cmd.push)))
+                .collect(),
+            _ => Vec::new(),
+        };
         if let Some(&(j, l)) = landings.iter().find(|(_, l)| l.miss.is_some()) {
             note(
                 Break {
@@ -736,11 +739,6 @@ pub fn replay_plan(pf: &PushFunction, p: &Plan) -> Trace {
         None,
         Some(&fence),
     )
-}
-
-/// The landing of stable edge `j` released after push `alpha` from `stop`.
-fn landing_on(pf: &PushFunction, fence: &Fence, j: usize, stop: Stop, alpha: f64) -> ReachLanding {
-    reach::landing(pf, fence, j, fence.at_stop(pf, j, stop), alpha)
 }
 
 /// Replay a saved plan on a part named `part_name` whose file hashes to

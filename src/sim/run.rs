@@ -239,6 +239,9 @@ pub fn run(
     let wp = rad(m.push_speed_deg);
     let l = m.fence_len(part);
     let mut g = crate::part::samples::Lcg::new(noise.seed);
+    // Every release's landing by the reach analysis's model, from one
+    // polar form of the hull.
+    let lander = reach::Lander::new(pf);
     let mut draw = |sd: f64| if sd > 0.0 { sd * gauss(&mut g) } else { 0.0 };
     let mut r = Runner {
         part,
@@ -371,7 +374,7 @@ pub fn run(
         // the replay's): clear of the returning fence, over the fence at
         // 0°, wholly between its ends through the catch.
         let fence = Fence::new(m, l);
-        if let Some(miss) = reach::landing(pf, &fence, j, x, alpha).miss {
+        if let Some(miss) = lander.landing(&fence, j, x, alpha).miss {
             let at = match miss {
                 Miss::Met { fence_deg } => t0 + (alpha - rad(fence_deg)).abs() / wp,
                 _ => land,
