@@ -158,7 +158,6 @@ struct Entry {
 
 struct Node {
     set: ClassSet,
-    depth: usize,
     frontier: Vec<Entry>,
     count: f64,
 }
@@ -315,12 +314,13 @@ fn after_bfs(
     }
 }
 
-/// The layered search's node of each set: a table over every set when the
-/// part has at most [`DENSE_CLASSES`] classes (a set is its bits), a hash
-/// map otherwise.
+/// The layered search's node of each set, with its depth (read for every
+/// range swept: beside the id, not in the node): a table over every set
+/// when the part has at most [`DENSE_CLASSES`] classes (a set is its
+/// bits), a hash map otherwise.
 enum SetIndex {
-    Dense(Vec<u32>),
-    Hashed(FxHashMap<ClassSet, usize>),
+    Dense(Vec<(u32, u32)>),
+    Hashed(FxHashMap<ClassSet, (u32, u32)>),
 }
 
 /// The most classes whose sets [`SetIndex`] and the lower bounds' memo
@@ -330,27 +330,28 @@ const DENSE_CLASSES: usize = 16;
 impl SetIndex {
     fn new(q: usize) -> SetIndex {
         if q <= DENSE_CLASSES {
-            SetIndex::Dense(vec![u32::MAX; 1 << q])
+            SetIndex::Dense(vec![(u32::MAX, 0); 1 << q])
         } else {
             SetIndex::Hashed(FxHashMap::default())
         }
     }
 
-    fn get(&self, set: &ClassSet) -> Option<usize> {
-        match self {
-            SetIndex::Dense(t) => {
-                let id = t[set.word0() as usize];
-                (id != u32::MAX).then_some(id as usize)
-            }
-            SetIndex::Hashed(m) => m.get(set).copied(),
-        }
+    /// The node of `set` and its depth.
+    fn get(&self, set: &ClassSet) -> Option<(usize, usize)> {
+        let (id, depth) = match self {
+            SetIndex::Dense(t) => t[set.word0() as usize],
+            SetIndex::Hashed(m) => *m.get(set)?,
+        };
+        (id != u32::MAX).then_some((id as usize, depth as usize))
     }
 
-    fn insert(&mut self, set: &ClassSet, id: usize) {
+    fn insert(&mut self, set: &ClassSet, id: usize, depth: usize) {
+        // (States and depths are bounded by `max_states`, far below 2^32.)
+        let e = (id as u32, depth as u32);
         match self {
-            SetIndex::Dense(t) => t[set.word0() as usize] = id as u32,
+            SetIndex::Dense(t) => t[set.word0() as usize] = e,
             SetIndex::Hashed(m) => {
-                m.insert(set.clone(), id);
+                m.insert(set.clone(), e);
             }
         }
     }
@@ -420,7 +421,6 @@ fn layered(
     let start = ClassSet::full(q);
     let mut nodes = vec![Node {
         set: start.clone(),
-        depth: 0,
         frontier: vec![Entry {
             value: [f64::INFINITY; 3],
             parent: usize::MAX,
@@ -430,7 +430,7 @@ fn layered(
         count: 1.0,
     }];
     let mut index = SetIndex::new(q);
-    index.insert(&start, 0);
+    index.insert(&start, 0, 0);
     let mut layer = vec![0usize];
     let mut depth = 0;
     // No pruning by dominance between sets: it made the search slower here,
@@ -467,7 +467,7 @@ fn layered(
                 match index.get(set) {
                     // Sets already reached as early are not on a shortest
                     // plan through this state.
-                    Some(id) if nodes[id].depth <= depth => return,
+                    Some((_, d)) if d <= depth => return,
                     Some(_) => {}
                     // Nor are new sets that cannot reach a single
                     // orientation in the stages left.
@@ -512,13 +512,12 @@ fn layered(
                 let n_edges = (k1 - k0) as f64;
                 k0 = k1;
                 let id = match index.get(&set) {
-                    Some(id) => id,
+                    Some((id, _)) => id,
                     None => {
                         let id = nodes.len();
-                        index.insert(&set, id);
+                        index.insert(&set, id, depth + 1);
                         nodes.push(Node {
                             set,
-                            depth: depth + 1,
                             frontier: Vec::new(),
                             count: 0.0,
                         });
