@@ -8,8 +8,6 @@
 //! dominance pruning, and an early answer from backchaining when not even
 //! minimum range 0 can orient the part.
 
-use rustc_hash::FxHashMap;
-
 use super::backchain::LowerBound;
 use super::{ClassSet, Plan, PlanOptions, Planner, Sweeper, assemble};
 use crate::mechanics::PushFunction;
@@ -246,8 +244,8 @@ fn bfs_with(
         push: 0.0,
         depth: 0,
     }];
-    let mut seen: FxHashMap<ClassSet, usize> = FxHashMap::default();
-    seen.insert(start, 0);
+    let mut seen = super::set::SetIndex::new(q);
+    seen.insert(&start, 0, 0);
     let mut by_size = BySize::new(q);
     let mut state: Vec<usize> = Vec::with_capacity(q);
     let mut members: Vec<usize> = Vec::with_capacity(q);
@@ -272,7 +270,7 @@ fn bfs_with(
         batch.clear();
         sweeper.visit_unchecked(&state, |r, alpha, next| {
             work += 1;
-            if seen.contains_key(next) || (prune && by_size.dominated(next, &nodes, &mut work)) {
+            if seen.contains(next) || (prune && by_size.dominated(next, &nodes, &mut work)) {
                 return;
             }
             members.clear();
@@ -311,7 +309,7 @@ fn bfs_with(
             let single = next.len() == 1;
             let id = nodes.len();
             by_size.add(&next, id);
-            seen.insert(next.clone(), id);
+            seen.insert(&next, id, depth);
             nodes.push(Node {
                 set: next,
                 parent: head,
@@ -405,8 +403,8 @@ pub fn plan_bfs_plain(pf: &PushFunction, opts: &PlanOptions) -> BfsResult {
         push: 0.0,
         depth: 0,
     }];
-    let mut seen: FxHashMap<ClassSet, usize> = FxHashMap::default();
-    seen.insert(start, 0);
+    let mut seen = super::set::SetIndex::new(q);
+    seen.insert(&start, 0, 0);
     let mut head = 0;
     let mut state: Vec<usize> = Vec::with_capacity(q);
     while head < nodes.len() {
@@ -416,11 +414,11 @@ pub fn plan_bfs_plain(pf: &PushFunction, opts: &PlanOptions) -> BfsResult {
             let Some(next) = super::apply(pf, &state, alpha) else {
                 continue;
             };
-            if seen.contains_key(&next) {
+            if seen.contains(&next) {
                 continue;
             }
             let single = next.len() == 1;
-            seen.insert(next.clone(), nodes.len());
+            seen.insert(&next, nodes.len(), 0);
             nodes.push(Node {
                 set: next,
                 parent: head,

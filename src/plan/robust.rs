@@ -17,6 +17,7 @@
 use rustc_hash::FxHashMap;
 
 use super::backchain::LowerBound;
+use super::set::{DENSE_CLASSES, SetIndex};
 use super::{
     ClassSet, Plan, PlanOptions, PlanOutcome, Planner, Sweeper, assemble, explain_failure, members,
     tilt_for_push,
@@ -311,49 +312,6 @@ fn after_bfs(
         Layered::Found(r) => r,
         // (Not reached: the breadth-first search found a plan this long.)
         Layered::Short { .. } | Layered::Large => Err(not_orientable(pf, opts)),
-    }
-}
-
-/// The layered search's node of each set, with its depth (read for every
-/// range swept: beside the id, not in the node): a table over every set
-/// when the part has at most [`DENSE_CLASSES`] classes (a set is its
-/// bits), a hash map otherwise.
-enum SetIndex {
-    Dense(Vec<(u32, u32)>),
-    Hashed(FxHashMap<ClassSet, (u32, u32)>),
-}
-
-/// The most classes whose sets [`SetIndex`] and the lower bounds' memo
-/// table (`2^q` entries).
-const DENSE_CLASSES: usize = 16;
-
-impl SetIndex {
-    fn new(q: usize) -> SetIndex {
-        if q <= DENSE_CLASSES {
-            SetIndex::Dense(vec![(u32::MAX, 0); 1 << q])
-        } else {
-            SetIndex::Hashed(FxHashMap::default())
-        }
-    }
-
-    /// The node of `set` and its depth.
-    fn get(&self, set: &ClassSet) -> Option<(usize, usize)> {
-        let (id, depth) = match self {
-            SetIndex::Dense(t) => t[set.word0() as usize],
-            SetIndex::Hashed(m) => *m.get(set)?,
-        };
-        (id != u32::MAX).then_some((id as usize, depth as usize))
-    }
-
-    fn insert(&mut self, set: &ClassSet, id: usize, depth: usize) {
-        // (States and depths are bounded by `max_states`, far below 2^32.)
-        let e = (id as u32, depth as u32);
-        match self {
-            SetIndex::Dense(t) => t[set.word0() as usize] = e,
-            SetIndex::Hashed(m) => {
-                m.insert(set.clone(), e);
-            }
-        }
     }
 }
 

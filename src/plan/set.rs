@@ -1,5 +1,7 @@
 //! Compact sets of stable orientations (bitsets over symmetry classes).
 
+use rustc_hash::FxHashMap;
+
 /// A set of symmetry classes of stable orientations, as a bitset: inline
 /// up to 128 classes (no allocation to copy, hash or compare), boxed
 /// beyond. Sets of one universe share a form; they compare as their words
@@ -153,6 +155,54 @@ impl ClassSet {
     /// The classes as a vector.
     pub fn to_vec(&self) -> Vec<usize> {
         self.iter().collect()
+    }
+}
+
+/// The planners' node of each set seen, with its depth (the layered
+/// search reads it for every range swept: beside the id, not in the
+/// node): a table over every set when the part has at most
+/// [`DENSE_CLASSES`] classes (a set is its bits), a hash map otherwise.
+pub(crate) enum SetIndex {
+    Dense(Vec<(u32, u32)>),
+    Hashed(FxHashMap<ClassSet, (u32, u32)>),
+}
+
+/// The most classes whose sets [`SetIndex`] and the lower bounds' memo
+/// table (`2^q` entries).
+pub(crate) const DENSE_CLASSES: usize = 16;
+
+impl SetIndex {
+    pub(crate) fn new(q: usize) -> SetIndex {
+        if q <= DENSE_CLASSES {
+            SetIndex::Dense(vec![(u32::MAX, 0); 1 << q])
+        } else {
+            SetIndex::Hashed(FxHashMap::default())
+        }
+    }
+
+    /// Whether `set` has a node.
+    pub(crate) fn contains(&self, set: &ClassSet) -> bool {
+        self.get(set).is_some()
+    }
+
+    /// The node of `set` and its depth.
+    pub(crate) fn get(&self, set: &ClassSet) -> Option<(usize, usize)> {
+        let (id, depth) = match self {
+            SetIndex::Dense(t) => t[set.word0() as usize],
+            SetIndex::Hashed(m) => *m.get(set)?,
+        };
+        (id != u32::MAX).then_some((id as usize, depth as usize))
+    }
+
+    pub(crate) fn insert(&mut self, set: &ClassSet, id: usize, depth: usize) {
+        // (States and depths are bounded by `max_states`, far below 2^32.)
+        let e = (id as u32, depth as u32);
+        match self {
+            SetIndex::Dense(t) => t[set.word0() as usize] = e,
+            SetIndex::Hashed(m) => {
+                m.insert(set.clone(), e);
+            }
+        }
     }
 }
 

@@ -13,8 +13,6 @@
 //! not for samples of it. Tilts use a lower bound of each edge's limit over
 //! the disk.
 
-use rustc_hash::FxHashMap;
-
 use super::tolerance::{stability_radius, tilt_limit_lower};
 use super::{
     ClassSet, Plan, PlanOptions, PlanOutcome, Planner, allowed_range, apply, assemble, members,
@@ -94,8 +92,8 @@ fn search(pf: &PushFunction, opts: &PlanOptions) -> Result<Option<Vec<f64>>, usi
     let min_w = rad(opts.min_range_deg);
     let start = ClassSet::full(q);
     let mut nodes: Vec<(ClassSet, usize, f64)> = vec![(start.clone(), usize::MAX, 0.0)];
-    let mut seen: FxHashMap<ClassSet, usize> = FxHashMap::default();
-    seen.insert(start, 0);
+    let mut seen = super::set::SetIndex::new(q);
+    seen.insert(&start, 0, 0);
     let mut head = 0;
     while head < nodes.len() {
         let state: Vec<usize> = nodes[head].0.iter().collect();
@@ -114,7 +112,7 @@ fn search(pf: &PushFunction, opts: &PlanOptions) -> Result<Option<Vec<f64>>, usi
         }
         cands.sort_by(|x, y| x.2.len().cmp(&y.2.len()).then(y.0.total_cmp(&x.0)));
         for (_, alpha, next) in cands {
-            if seen.contains_key(&next)
+            if seen.contains(&next)
                 || (prune
                     && nodes.iter().any(|(s, _, _)| {
                         s.len() >= 2 && s.len() < next.len() && s.is_subset(&next)
@@ -122,7 +120,7 @@ fn search(pf: &PushFunction, opts: &PlanOptions) -> Result<Option<Vec<f64>>, usi
             {
                 continue;
             }
-            seen.insert(next.clone(), nodes.len());
+            seen.insert(&next, nodes.len(), 0);
             let single = next.len() == 1;
             nodes.push((next, head, alpha));
             if single {
