@@ -99,6 +99,9 @@ pub struct PushFunction {
     pub center: Point2<f64>,
     /// Outward normal angle of each hull edge.
     pub normals: Vec<f64>,
+    /// Each normal's CCW distance from the first ([`PushFunction::support_vertex`]
+    /// searches them).
+    normals_from_first: Vec<f64>,
     /// Stable edges sorted by angle in `[0, 2π)`.
     pub stable: Vec<StableEdge>,
     /// Divergent orientations sorted by angle in `[0, 2π)`.
@@ -378,10 +381,15 @@ impl PushFunction {
             })
             .collect();
         stable.sort_by(|a, b| a.angle.total_cmp(&b.angle));
+        let normals_from_first = normals
+            .iter()
+            .map(|&n| angle::ccw_dist(normals[0], n))
+            .collect();
         let mut pf = PushFunction {
             hull,
             center: c,
             normals,
+            normals_from_first,
             stable,
             divergent,
             metastable,
@@ -462,20 +470,10 @@ impl PushFunction {
     /// The hull vertex touching a fence whose contact normal is `theta`
     /// (the vertex whose normal cone holds `theta`).
     pub fn support_vertex(&self, theta: f64) -> usize {
-        let n0 = self.normals[0];
-        let x = angle::ccw_dist(n0, theta);
+        let x = angle::ccw_dist(self.normals[0], theta);
         // Normals increase CCW from n0; vertex i's cone is (n[i-1], n[i]].
         let m = self.normals.len();
-        let (mut lo, mut hi) = (0, m);
-        while lo < hi {
-            let mid = (lo + hi) / 2;
-            if angle::ccw_dist(n0, self.normals[mid]) < x {
-                lo = mid + 1;
-            } else {
-                hi = mid;
-            }
-        }
-        lo % m
+        self.normals_from_first.partition_point(|&d| d < x) % m
     }
 
     /// The push function `p(theta)`: where a catch from orientation `theta`
