@@ -363,24 +363,41 @@ fn return_of(
     let h = pf.radius(s);
     let r = polar.rmax;
     let tol = touch_tol(r);
-    let center0 = fence.pivot.fence_point(alpha, x, h);
-    let rot = Rotation2::new(alpha - FRAC_PI_2 - s);
+    // The center and the fence's origin at the release (`alpha`'s sine and
+    // cosine found once).
+    let sc = alpha.sin_cos();
+    let center0 = fence.pivot.fence_point_sc(alpha, sc, x, h);
+    let o0 = fence.pivot.fence_point_sc(alpha, sc, 0.0, 0.0);
     // The hull about the center at the release (built only when the
     // support function cannot settle a step of the return).
-    let pts = || -> Vec<Vector2<f64>> { pf.hull.iter().map(|p| rot * (p - pf.center)).collect() };
+    let pts = || -> Vec<Vector2<f64>> {
+        let rot = Rotation2::new(alpha - FRAC_PI_2 - s);
+        pf.hull.iter().map(|p| rot * (p - pf.center)).collect()
+    };
     let theta = s - alpha;
-    let soft = pf.divergent_clearance(theta).min(rad(SOFT_LANDING_DEG));
+    // (Only asked for when the fence meets the part.)
+    let soft = || pf.divergent_clearance(theta).min(rad(SOFT_LANDING_DEG));
     // The hull's reach toward the fence's line at fence angle `a`: its
     // support in the part's orientation relative to the fence then.
     let support = |a: f64| pf.radius(s - alpha + a);
-    let miss = return_meets(fence, center0, &pts, (r, &support), alpha, tol, soft, fast);
+    let miss = return_meets(
+        fence,
+        (center0, o0),
+        &pts,
+        (r, &support),
+        alpha,
+        tol,
+        &soft,
+        fast,
+    );
     (miss, center0.x, theta)
 }
 
 /// Whether the fence, turning back from `alpha` to 0° at the push speed,
-/// meets the part (`hull` gives its hull points about `center0` at the release)
-/// drifting down the belt, or leaves it under itself. A part that comes
-/// down onto the fence's face within `soft` (radians) of 0° has landed.
+/// meets the part (`hull` gives its hull points about `center0` at the release,
+/// when the fence's origin is at `o0`) drifting down the belt, or leaves it
+/// under itself. A part that comes down onto the fence's face within
+/// `soft()` (radians) of 0° has landed.
 ///
 /// Every step is taken, and the hull's points tested at each, when `fast`
 /// is false: the reference. With `fast`, steps where the part's bounding
@@ -394,12 +411,12 @@ fn return_of(
 #[allow(clippy::too_many_arguments)]
 fn return_meets(
     fence: &Fence,
-    center0: Point2<f64>,
+    (center0, o0): (Point2<f64>, Point2<f64>),
     hull: &dyn Fn() -> Vec<Vector2<f64>>,
     (r, support): (f64, &dyn Fn(f64) -> f64),
     alpha: f64,
     tol: f64,
-    soft: f64,
+    soft: &dyn Fn() -> f64,
     fast: bool,
 ) -> Option<Miss> {
     let half = fence.length / 2.0;
@@ -422,7 +439,6 @@ fn return_meets(
         let d = p - o;
         (d.x * cs + d.y * sn, -d.x * sn + d.y * cs, sn, cs)
     };
-    let o0 = fence.pivot.fence_point(alpha, 0.0, 0.0);
     let reach = (center0 - o0).norm() + (v + w * rolling * alpha.abs()) * tp;
     let rate = v + w * (rolling * alpha.abs() + reach);
     // The height's second derivative: with `c` the center and `o` the
@@ -495,7 +511,7 @@ fn return_meets(
                 && (k != n || wmax > tol || (clear(umin, half) && clear(umax, -half)));
             if settled {
                 if crosses {
-                    if above && a.abs() <= soft {
+                    if above && a.abs() <= soft() {
                         return None;
                     }
                     return Some(Miss::Met { fence_deg: deg(a) });
@@ -535,7 +551,7 @@ fn return_meets(
         }
         let crosses = wmin < -tol && wmax > tol && ulo < half && uhi > -half;
         if crosses {
-            if above && a.abs() <= soft {
+            if above && a.abs() <= soft() {
                 return None;
             }
             return Some(Miss::Met { fence_deg: deg(a) });
