@@ -15,12 +15,16 @@ if args[:1] == ["-n"]:
     runs, args = int(args[1]), args[2:]
 split = args.index("--")
 bins, cmd = args[:split], args[split + 1:]
-for b in bins:
-    ts = []
-    for _ in range(runs):
+# Runs alternate between the binaries, so a machine whose speed drifts
+# (a shared VM's does) slows them all alike.
+times = {b: [] for b in bins}
+for _ in range(runs):
+    for b in bins:
         t = time.perf_counter()
         subprocess.run([b] + cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        ts.append(time.perf_counter() - t)
+        times[b].append(time.perf_counter() - t)
+for b in bins:
+    ts = times[b]
     m = statistics.median(ts)
     # Milliseconds to a tenth below a second (a short process is a few).
     if m < 1.0:

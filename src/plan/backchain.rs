@@ -13,7 +13,9 @@
 //! solvable in `n` stages. For each start class only the longest solvable
 //! arc matters, so each layer is `O(q^2 log q)` for `q` classes.
 
-use super::{Plan, PlanOptions, Planner, allowed_range, apply, assemble, equivalence_ranges};
+use super::{
+    ClassSet, Plan, PlanOptions, Planner, allowed_range, apply, assemble, equivalence_ranges,
+};
 use crate::angle;
 use crate::mechanics::PushFunction;
 
@@ -322,6 +324,43 @@ impl LowerBound {
             }
         }
         best
+    }
+}
+
+/// The lower bound of each set, computed once over every round of a
+/// deepening search (the robust one's, the breadth-first one's): a table
+/// of `2^q` entries for at most [`super::set::DENSE_CLASSES`] classes
+/// (`u16::MAX`: not yet), none otherwise.
+pub(crate) struct BoundMemo(Vec<u16>);
+
+impl BoundMemo {
+    pub(crate) fn new(q: usize) -> BoundMemo {
+        BoundMemo(if q <= super::set::DENSE_CLASSES {
+            vec![u16::MAX; 1 << q]
+        } else {
+            Vec::new()
+        })
+    }
+
+    /// The lower bound of `set` (`members`: a buffer for its classes).
+    pub(crate) fn of(
+        &mut self,
+        lb: &LowerBound,
+        set: &ClassSet,
+        members: &mut Vec<usize>,
+    ) -> usize {
+        let mut compute = || {
+            members.clear();
+            members.extend(set.iter());
+            lb.of(members)
+        };
+        let Some(slot) = self.0.get_mut(set.word0() as usize) else {
+            return compute();
+        };
+        if *slot == u16::MAX {
+            *slot = compute().min(usize::from(u16::MAX - 1)) as u16;
+        }
+        usize::from(*slot)
     }
 }
 

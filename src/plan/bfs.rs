@@ -8,7 +8,7 @@
 //! dominance pruning, and an early answer from backchaining when not even
 //! minimum range 0 can orient the part.
 
-use super::backchain::LowerBound;
+use super::backchain::{BoundMemo, LowerBound};
 use super::{ClassSet, Plan, PlanOptions, Planner, Sweeper, assemble};
 use crate::mechanics::PushFunction;
 
@@ -221,6 +221,8 @@ pub fn quick_plan(pf: &PushFunction, opts: &PlanOptions, states: usize) -> Optio
 /// most `target` stages.
 struct Bounded<'a> {
     lb: &'a LowerBound,
+    /// Each set's lower bound, once over every pass.
+    memo: &'a mut BoundMemo,
     target: usize,
     /// The least `depth + lower bound` of a set the bound cut, if any: the
     /// next target worth trying.
@@ -273,14 +275,14 @@ fn bfs_with(
             if seen.contains(next) || (prune && by_size.dominated(next, &nodes, &mut work)) {
                 return;
             }
-            members.clear();
-            members.extend(next.iter());
-            work += members.len() as u64;
-            let need = depth + bound.lb.of(&members);
+            work += next.len() as u64;
+            let need = depth + bound.memo.of(bound.lb, next, &mut members);
             if need > bound.target {
-                if sweeper.allowed(&state, alpha) {
-                    bound.cut = Some(bound.cut.map_or(need, |c| c.min(need)));
-                }
+                // Whether the fence could take this push is not asked: it
+                // costs a landing per cut set, and a next target too low
+                // (or a pass more where no cut set was executable) costs
+                // only time; every pass finds the same plan.
+                bound.cut = Some(bound.cut.map_or(need, |c| c.min(need)));
                 return;
             }
             let w = r.1 - r.0;
@@ -364,9 +366,11 @@ fn deepening(pf: &PushFunction, opts: &PlanOptions, sweeper: &Sweeper, prune: bo
     let mut target = lb.of(&(0..q).collect::<Vec<_>>());
     let mut step = 1;
     let mut work = 0;
+    let mut memo = BoundMemo::new(q);
     loop {
         let mut bound = Bounded {
             lb: &lb,
+            memo: &mut memo,
             target,
             cut: None,
             work,
@@ -451,8 +455,10 @@ mod tests {
     /// The unbounded search the deepening one stands for.
     fn unbounded(pf: &PushFunction, opts: &PlanOptions, prune: bool) -> BfsResult {
         let lb = LowerBound::new(pf, opts).unwrap();
+        let mut memo = BoundMemo::new(pf.classes());
         let mut bound = Bounded {
             lb: &lb,
+            memo: &mut memo,
             target: usize::MAX,
             cut: None,
             work: 0,

@@ -16,8 +16,8 @@
 
 use rustc_hash::FxHashMap;
 
-use super::backchain::LowerBound;
-use super::set::{DENSE_CLASSES, SetIndex};
+use super::backchain::{BoundMemo, LowerBound};
+use super::set::SetIndex;
 use super::{
     ClassSet, Plan, PlanOptions, PlanOutcome, Planner, Sweeper, assemble, explain_failure, members,
     tilt_for_push,
@@ -312,37 +312,6 @@ fn after_bfs(
         Layered::Found(r) => r,
         // (Not reached: the breadth-first search found a plan this long.)
         Layered::Short { .. } | Layered::Large => Err(not_orientable(pf, opts)),
-    }
-}
-
-/// The lower bound of each set, computed once over every round: a table
-/// of `2^q` entries for at most [`DENSE_CLASSES`] classes (`u16::MAX`: not
-/// yet), none otherwise.
-struct BoundMemo(Vec<u16>);
-
-impl BoundMemo {
-    fn new(q: usize) -> BoundMemo {
-        BoundMemo(if q <= DENSE_CLASSES {
-            vec![u16::MAX; 1 << q]
-        } else {
-            Vec::new()
-        })
-    }
-
-    /// The lower bound of `set` (`members`: a buffer for its classes).
-    fn of(&mut self, lb: &LowerBound, set: &ClassSet, members: &mut Vec<usize>) -> usize {
-        let mut compute = || {
-            members.clear();
-            members.extend(set.iter());
-            lb.of(members)
-        };
-        let Some(slot) = self.0.get_mut(set.word0() as usize) else {
-            return compute();
-        };
-        if *slot == u16::MAX {
-            *slot = compute().min(usize::from(u16::MAX - 1)) as u16;
-        }
-        usize::from(*slot)
     }
 }
 
