@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Median wall time of whole onejoc processes, one binary or several side by
-side: tools/whole_process.py [-n RUNS] BIN [BIN...] -- ARGS...
+side, their runs alternating: tools/whole_process.py [-n RUNS] BIN [BIN...]
+-- ARGS...
 
 Each run is a plain blocking wait (subprocess with a timeout polls, which
 rounds times up by as much as 50 ms)."""
