@@ -344,8 +344,9 @@ fn bfs_with(
 pub const WORK_PER_STATE: u64 = 3000;
 
 /// The search by deepening stage bounds: the bound starts at the lower
-/// bound of the whole set and rises past the least value the previous pass
-/// cut, by steps that double (any bound at least the plan's length finds
+/// bound of the whole set and moves to the least value the previous pass
+/// cut, for the robust search's [`super::robust::TIGHT_ROUNDS`] passes, then
+/// past it by steps that double (any bound at least the plan's length finds
 /// the same plan, see [`Bounded`], so overshooting costs only time, and
 /// doubling keeps the passes of a part with no plan few). Each pass visits
 /// only sets that can still make it in time. The state bound applies to
@@ -367,7 +368,9 @@ fn deepening(pf: &PushFunction, opts: &PlanOptions, sweeper: &Sweeper, prune: bo
     let mut step = 1;
     let mut work = 0;
     let mut memo = BoundMemo::new(q);
+    let mut round = 0;
     loop {
+        round += 1;
         let mut bound = Bounded {
             lb: &lb,
             memo: &mut memo,
@@ -380,8 +383,12 @@ fn deepening(pf: &PushFunction, opts: &PlanOptions, sweeper: &Sweeper, prune: bo
         match found {
             BfsResult::Exhausted { states } => match bound.cut {
                 Some(next) => {
-                    target = next.max(target + step);
-                    step *= 2;
+                    if round <= super::robust::TIGHT_ROUNDS {
+                        target = next;
+                    } else {
+                        step *= 2;
+                        target = next.max(target + step);
+                    }
                 }
                 None => return BfsResult::Exhausted { states },
             },

@@ -317,7 +317,7 @@ fn after_bfs(
 
 /// Rounds of the layered search that take the next target as tight as the
 /// pruned sets allow, before the steps double.
-const TIGHT_ROUNDS: usize = 3;
+pub(super) const TIGHT_ROUNDS: usize = 3;
 
 /// What one deepening of the layered search found.
 // (Called a few times per planning request.)
