@@ -535,11 +535,12 @@ fn return_meets(
             pts.iter()
                 .map(|p| (uc + p.x * cs + p.y * sn, wc - p.x * sn + p.y * cs)),
         );
-        for i in 0..m {
-            let (u0, w0) = uw[i];
+        // Each edge (a point and the next, the last with the first), without
+        // a division per point.
+        for (i, &(u0, w0)) in uw.iter().enumerate() {
             wmin = wmin.min(w0);
             wmax = wmax.max(w0);
-            let (u1, w1) = uw[(i + 1) % m];
+            let (u1, w1) = uw[if i + 1 == m { 0 } else { i + 1 }];
             if w0 == 0.0 && w1 == 0.0 {
                 ulo = ulo.min(u0.min(u1));
                 uhi = uhi.max(u0.max(u1));
