@@ -299,11 +299,7 @@ fn landing_with(
     let (miss, xl, theta) = return_of(pf, polar, fence, j, x, alpha, fast);
     let (lo, hi) = catch_extent(pf, polar, theta);
     let extent = (xl + lo, xl + hi);
-    let (margin, end) = if half - extent.1 <= extent.0 + half {
-        (half - extent.1, Stop::Right)
-    } else {
-        (extent.0 + half, Stop::Left)
-    };
+    let (margin, end) = end_margin(half, extent);
     let miss = miss.or_else(|| {
         (margin < 0.0).then_some(Miss::OffTheEnd {
             end,
@@ -342,8 +338,17 @@ fn lands_clear(
         return true;
     }
     let (lo, hi) = catch_extent(pf, polar, theta);
-    let extent = (xl + lo, xl + hi);
-    half - extent.1 >= 0.0 && extent.0 + half >= 0.0
+    end_margin(half, (xl + lo, xl + hi)).0 >= 0.0
+}
+
+/// How far a catch's extent along the fence stays inside the nearer end
+/// of a fence `2 half` long (negative: past it), and which end that is.
+fn end_margin(half: f64, extent: (f64, f64)) -> (f64, Stop) {
+    if half - extent.1 <= extent.0 + half {
+        (half - extent.1, Stop::Right)
+    } else {
+        (extent.0 + half, Stop::Left)
+    }
 }
 
 /// The release of a part resting on stable edge `j` with its center at `x`
