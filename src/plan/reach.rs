@@ -223,6 +223,9 @@ impl<'a> Lander<'a> {
 struct Polar {
     /// The hull's largest distance from the center ([`max_radius`]).
     rmax: f64,
+    /// The center's height over each stable edge (the radius function at
+    /// its orientation).
+    heights: Vec<f64>,
     beta: Vec<f64>,
     /// `max[k][i]`: the largest distance of vertices `i .. i + 2^k`.
     max: Vec<Vec<f64>>,
@@ -251,6 +254,7 @@ fn polar(pf: &PushFunction) -> Polar {
     }
     Polar {
         rmax: max_radius(pf),
+        heights: pf.stable.iter().map(|st| pf.radius(st.angle)).collect(),
         beta,
         max,
     }
@@ -365,7 +369,7 @@ fn return_of(
     fast: bool,
 ) -> (Option<Miss>, f64, f64) {
     let s = pf.stable[j].angle;
-    let h = pf.radius(s);
+    let h = polar.heights[j];
     let r = polar.rmax;
     let tol = touch_tol(r);
     // The center and the fence's origin at the release (`alpha`'s sine and
