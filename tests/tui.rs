@@ -100,6 +100,10 @@ fn presets_and_min_range_replan() {
     key(&mut a, KeyCode::Char('P')); // back to full
     assert_eq!(a.opts.push_range_deg, [-180.0, 180.0]);
     assert!(a.shown.as_ref().unwrap().failure.is_none());
+    assert!(
+        !render_text(&a, 120, 40).contains("not orientable"),
+        "the plan that arrived clears the last one's failure from the footer"
+    );
     let mut t = app("right_triangle");
     key(&mut t, KeyCode::Char('+'));
     assert_eq!(t.opts.min_range_deg, 6.0);

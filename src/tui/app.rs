@@ -34,6 +34,9 @@ pub const STEP_SECONDS: f64 = 1.4;
 /// Seconds a footer message stays.
 pub const MESSAGE_SECONDS: f64 = 8.0;
 
+/// How the footer begins a plan's failure.
+const NOT_ORIENTABLE: &str = "not orientable: ";
+
 /// How the dashboard starts.
 #[derive(Debug, Clone)]
 pub struct Init {
@@ -518,7 +521,15 @@ impl App {
             self.selected = None;
         }
         if let Some(reason) = &shown.failure {
-            self.say(format!("not orientable: {reason}"));
+            self.say(format!("{NOT_ORIENTABLE}{reason}"));
+        } else if self
+            .status
+            .as_ref()
+            .is_some_and(|(t, _)| t.starts_with(NOT_ORIENTABLE))
+        {
+            // The last plan's failure is not this plan's (it stays in the
+            // log).
+            self.status = None;
         }
         let stages: Vec<PushStage> = PushStage::of_trace(&self.pf, &shown.trace);
         self.shown = Some(shown);
