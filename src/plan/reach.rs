@@ -212,7 +212,105 @@ impl<'a> Lander<'a> {
 
     /// [`landing`].
     pub fn landing(&self, fence: &Fence, j: usize, x: f64, alpha: f64) -> ReachLanding {
-        landing_with(self.pf, &self.polar, fence, j, x, alpha, true)
+        self.landing_with(fence, j, x, alpha, true)
+    }
+
+    /// [`landing`], the return's steps all taken and the hull's points
+    /// tested at each unless `fast` ([`return_meets`]).
+    fn landing_with(
+        &self,
+        fence: &Fence,
+        j: usize,
+        x: f64,
+        alpha: f64,
+        fast: bool,
+    ) -> ReachLanding {
+        let half = fence.length / 2.0;
+        let (miss, xl, theta) = self.return_of(fence, j, x, alpha, fast);
+        let (lo, hi) = catch_extent(self.pf, &self.polar, theta);
+        let extent = (xl + lo, xl + hi);
+        let (margin, end) = end_margin(half, extent);
+        let miss = miss.or_else(|| {
+            (margin < 0.0).then_some(Miss::OffTheEnd {
+                end,
+                by_mm: -margin,
+            })
+        });
+        ReachLanding {
+            x_before: x,
+            x: xl,
+            extent,
+            margin,
+            end,
+            miss,
+        }
+    }
+
+    /// Whether the release lands clear: [`Lander::landing`]'s verdict,
+    /// without the catch's extent when the return goes wrong, or when the
+    /// part's circumscribed circle about where it lands lies within the
+    /// fence (the extent is within it, by more than the rounding of
+    /// either).
+    fn lands_clear(&self, fence: &Fence, j: usize, x: f64, alpha: f64) -> bool {
+        let half = fence.length / 2.0;
+        let (miss, xl, theta) = self.return_of(fence, j, x, alpha, true);
+        if miss.is_some() {
+            return false;
+        }
+        let r = self.polar.rmax;
+        if xl.abs() + r < half - 1e-9 * r {
+            return true;
+        }
+        let (lo, hi) = catch_extent(self.pf, &self.polar, theta);
+        end_margin(half, (xl + lo, xl + hi)).0 >= 0.0
+    }
+
+    /// The release of a part resting on stable edge `j` with its center at
+    /// `x` along the fence, pushed by `alpha`, up to its landing: what goes
+    /// wrong on the fence's way back ([`return_meets`]), where its center
+    /// lands along the fence, and its orientation relative to the fence
+    /// then.
+    fn return_of(
+        &self,
+        fence: &Fence,
+        j: usize,
+        x: f64,
+        alpha: f64,
+        fast: bool,
+    ) -> (Option<Miss>, f64, f64) {
+        let pf = self.pf;
+        let s = pf.stable[j].angle;
+        let h = self.polar.heights[j];
+        let r = self.polar.rmax;
+        let tol = touch_tol(r);
+        // The center and the fence's origin at the release (`alpha`'s sine
+        // and cosine found once).
+        let sc = alpha.sin_cos();
+        let center0 = fence.pivot.fence_point_sc(alpha, sc, x, h);
+        let o0 = fence.pivot.fence_point_sc(alpha, sc, 0.0, 0.0);
+        // The hull about the center at the release (built only when the
+        // support function cannot settle a step of the return).
+        let pts = || -> Vec<Vector2<f64>> {
+            let rot = Rotation2::new(alpha - FRAC_PI_2 - s);
+            pf.hull.iter().map(|p| rot * (p - pf.center)).collect()
+        };
+        let theta = s - alpha;
+        // (Only asked for when the fence meets the part.)
+        let soft = || pf.divergent_clearance(theta).min(rad(SOFT_LANDING_DEG));
+        // The hull's reach toward the fence's line at fence angle `a`: its
+        // support in the part's orientation relative to the fence then.
+        let support = |a: f64| pf.radius(s - alpha + a);
+        let miss = return_meets(
+            fence,
+            (center0, o0),
+            &pts,
+            (r, &support),
+            alpha,
+            tol,
+            &soft,
+            fast,
+        );
+        (miss, center0.x, theta)
     }
 }
 
@@ -289,62 +387,6 @@ impl Polar {
     }
 }
 
-/// [`landing`] with the hull's polar form computed once.
-fn landing_with(
-    pf: &PushFunction,
-    polar: &Polar,
-    fence: &Fence,
-    j: usize,
-    x: f64,
-    alpha: f64,
-    fast: bool,
-) -> ReachLanding {
-    let half = fence.length / 2.0;
-    let (miss, xl, theta) = return_of(pf, polar, fence, j, x, alpha, fast);
-    let (lo, hi) = catch_extent(pf, polar, theta);
-    let extent = (xl + lo, xl + hi);
-    let (margin, end) = end_margin(half, extent);
-    let miss = miss.or_else(|| {
-        (margin < 0.0).then_some(Miss::OffTheEnd {
-            end,
-            by_mm: -margin,
-        })
-    });
-    ReachLanding {
-        x_before: x,
-        x: xl,
-        extent,
-        margin,
-        end,
-        miss,
-    }
-}
-
-/// Whether the release lands clear: [`landing_with`]'s verdict, without
-/// the catch's extent when the return goes wrong, or when the part's
-/// circumscribed circle about where it lands lies within the fence (the
-/// extent is within it, by more than the rounding of either).
-fn lands_clear(
-    pf: &PushFunction,
-    polar: &Polar,
-    fence: &Fence,
-    j: usize,
-    x: f64,
-    alpha: f64,
-) -> bool {
-    let half = fence.length / 2.0;
-    let (miss, xl, theta) = return_of(pf, polar, fence, j, x, alpha, true);
-    if miss.is_some() {
-        return false;
-    }
-    let r = polar.rmax;
-    if xl.abs() + r < half - 1e-9 * r {
-        return true;
-    }
-    let (lo, hi) = catch_extent(pf, polar, theta);
-    end_margin(half, (xl + lo, xl + hi)).0 >= 0.0
-}
-
 /// How far a catch's extent along the fence stays inside the nearer end
 /// of a fence `2 half` long (negative: past it), and which end that is.
 fn end_margin(half: f64, extent: (f64, f64)) -> (f64, Stop) {
@@ -353,53 +395,6 @@ fn end_margin(half: f64, extent: (f64, f64)) -> (f64, Stop) {
     } else {
         (extent.0 + half, Stop::Left)
     }
-}
-
-/// The release of a part resting on stable edge `j` with its center at `x`
-/// along the fence, pushed by `alpha`, up to its landing: what goes wrong
-/// on the fence's way back ([`return_meets`]), where its center lands along
-/// the fence, and its orientation relative to the fence then.
-fn return_of(
-    pf: &PushFunction,
-    polar: &Polar,
-    fence: &Fence,
-    j: usize,
-    x: f64,
-    alpha: f64,
-    fast: bool,
-) -> (Option<Miss>, f64, f64) {
-    let s = pf.stable[j].angle;
-    let h = polar.heights[j];
-    let r = polar.rmax;
-    let tol = touch_tol(r);
-    // The center and the fence's origin at the release (`alpha`'s sine and
-    // cosine found once).
-    let sc = alpha.sin_cos();
-    let center0 = fence.pivot.fence_point_sc(alpha, sc, x, h);
-    let o0 = fence.pivot.fence_point_sc(alpha, sc, 0.0, 0.0);
-    // The hull about the center at the release (built only when the
-    // support function cannot settle a step of the return).
-    let pts = || -> Vec<Vector2<f64>> {
-        let rot = Rotation2::new(alpha - FRAC_PI_2 - s);
-        pf.hull.iter().map(|p| rot * (p - pf.center)).collect()
-    };
-    let theta = s - alpha;
-    // (Only asked for when the fence meets the part.)
-    let soft = || pf.divergent_clearance(theta).min(rad(SOFT_LANDING_DEG));
-    // The hull's reach toward the fence's line at fence angle `a`: its
-    // support in the part's orientation relative to the fence then.
-    let support = |a: f64| pf.radius(s - alpha + a);
-    let miss = return_meets(
-        fence,
-        (center0, o0),
-        &pts,
-        (r, &support),
-        alpha,
-        tol,
-        &soft,
-        fast,
-    );
-    (miss, center0.x, theta)
 }
 
 /// Whether the fence, turning back from `alpha` to 0° at the push speed,
@@ -633,8 +628,7 @@ fn support_over(pf: &PushFunction, polar: &Polar, from: f64, width: f64) -> f64 
 /// Verdicts are kept by push, one row of stable edges each (the
 /// representative pushes repeat across states).
 pub struct ReachRule<'a> {
-    pf: &'a PushFunction,
-    polar: Polar,
+    lander: Lander<'a>,
     fence: Fence,
     /// Where the part's center is on the fence, resting on each stable
     /// edge against the right and the left stop ([`Fence::at_stop`]).
@@ -659,8 +653,7 @@ impl<'a> ReachRule<'a> {
             .map(|j| [Stop::Right, Stop::Left].map(|st| fence.at_stop(pf, j, st)))
             .collect();
         ReachRule {
-            pf,
-            polar: polar(pf),
+            lander: Lander::new(pf),
             fence,
             at_stop,
             rows: RefCell::new(FxHashMap::default()),
@@ -676,7 +669,7 @@ impl<'a> ReachRule<'a> {
     /// Push `alpha`'s row of verdicts (a new one of unknowns when first
     /// asked).
     fn row(&self, alpha: f64) -> usize {
-        let m = self.pf.stable.len();
+        let m = self.lander.pf.stable.len();
         *self
             .rows
             .borrow_mut()
@@ -700,7 +693,7 @@ impl<'a> ReachRule<'a> {
             Stop::Right => self.at_stop[j][0],
             Stop::Left => self.at_stop[j][1],
         };
-        let ok = lands_clear(self.pf, &self.polar, &self.fence, j, x, alpha);
+        let ok = self.lander.lands_clear(&self.fence, j, x, alpha);
         self.verdicts.borrow_mut()[row + j] = if ok { Verdict::Clear } else { Verdict::Missed };
         ok
     }
@@ -713,8 +706,8 @@ impl<'a> ReachRule<'a> {
 
     /// Whether every member of the classes in `state` lands clear.
     pub fn ok(&self, state: &[usize], alpha: f64) -> bool {
-        let q = self.pf.classes();
-        let m = self.pf.stable.len();
+        let q = self.lander.pf.classes();
+        let m = self.lander.pf.stable.len();
         let row = self.row(alpha);
         state.iter().all(|&c| {
             (c..m)
@@ -1008,8 +1001,8 @@ mod tests {
 
     #[test]
     fn the_support_function_is_the_hulls_lowest_point_over_the_fence() {
-        // What `return_meets` reads from `depth`: the least height of the
-        // hull's points (as `landing_with` turns them) over the fence's
+        // What `return_meets` reads from `support`: the least height of the
+        // hull's points (as `Lander::return_of` turns them) over the fence's
         // line at each fence angle on the way back.
         let mut n = 0;
         for seed in 0..30u64 {
@@ -1065,7 +1058,7 @@ mod tests {
                     belt_speed: [20.0, 60.0][(seed as usize + k) % 2],
                     ..Machine::default()
                 };
-                let polar = polar(&pf);
+                let lander = Lander::new(&pf);
                 for length in [2.2, 4.0, 8.0] {
                     let fence = Fence::new(&m, length * max_radius(&pf));
                     for j in 0..pf.stable.len() {
@@ -1073,11 +1066,11 @@ mod tests {
                             let alpha = rad(-180.0 + 10.0 * i as f64 + 0.37);
                             let stop = crate::plan::tilt_for_push(alpha).stop();
                             let x = fence.at_stop(&pf, j, stop);
-                            let a = landing_with(&pf, &polar, &fence, j, x, alpha, false);
-                            let b = landing_with(&pf, &polar, &fence, j, x, alpha, true);
+                            let a = lander.landing_with(&fence, j, x, alpha, false);
+                            let b = lander.landing_with(&fence, j, x, alpha, true);
                             assert_eq!(a, b, "seed {seed} edge {j} push {i} length {length}");
                             assert_eq!(
-                                lands_clear(&pf, &polar, &fence, j, x, alpha),
+                                lander.lands_clear(&fence, j, x, alpha),
                                 a.miss.is_none(),
                                 "seed {seed} edge {j} push {i} length {length}"
                             );
