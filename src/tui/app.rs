@@ -34,8 +34,10 @@ pub const STEP_SECONDS: f64 = 1.4;
 /// Seconds a footer message stays.
 pub const MESSAGE_SECONDS: f64 = 8.0;
 
-/// How the footer begins a plan's failure.
-const NOT_ORIENTABLE: &str = "not orientable: ";
+/// What the footer says of a plan that failed for `reason`.
+fn failure_text(reason: &str) -> String {
+    format!("not orientable: {reason}")
+}
 
 /// How the dashboard starts.
 #[derive(Debug, Clone)]
@@ -520,15 +522,16 @@ impl App {
         if self.selected.is_some_and(|r| r >= shown.runs.len()) {
             self.selected = None;
         }
-        if let Some(reason) = &shown.failure {
-            self.say(format!("{NOT_ORIENTABLE}{reason}"));
-        } else if self
-            .status
+        // The footer says why a plan failed; the plan after it takes that
+        // back (the log keeps it).
+        let said = self
+            .shown
             .as_ref()
-            .is_some_and(|(t, _)| t.starts_with(NOT_ORIENTABLE))
-        {
-            // The last plan's failure is not this plan's (it stays in the
-            // log).
+            .and_then(|s| s.failure.as_deref())
+            .map(failure_text);
+        if let Some(reason) = &shown.failure {
+            self.say(failure_text(reason));
+        } else if said.is_some() && self.status.as_ref().map(|(t, _)| t) == said.as_ref() {
             self.status = None;
         }
         let stages: Vec<PushStage> = PushStage::of_trace(&self.pf, &shown.trace);
