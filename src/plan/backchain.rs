@@ -46,6 +46,11 @@ struct Arcs {
 
 impl Arcs {
     fn new(pf: &PushFunction, opts: &PlanOptions) -> Arcs {
+        Arcs::within(pf, allowed_range(opts))
+    }
+
+    /// The arcs with pushes in `allowed` (radians).
+    fn within(pf: &PushFunction, allowed: (f64, f64)) -> Arcs {
         let q = pf.classes();
         let st = &pf.stable[..q];
         Arcs {
@@ -60,7 +65,7 @@ impl Arcs {
                 .iter()
                 .map(|e| angle::ccw_dist(e.angle, e.basin.1))
                 .collect(),
-            allowed: allowed_range(opts),
+            allowed,
         }
     }
 
@@ -263,7 +268,13 @@ impl LowerBound {
     /// The layers for `pf` under the options' push range; `None` when even
     /// minimum range 0 cannot orient the part (then no plan exists at all).
     pub fn new(pf: &PushFunction, opts: &PlanOptions) -> Option<LowerBound> {
-        let ar = Arcs::new(pf, opts);
+        LowerBound::within(pf, allowed_range(opts))
+    }
+
+    /// The layers with pushes in `allowed` (radians): a lower bound for any
+    /// search whose pushes all lie in it.
+    pub fn within(pf: &PushFunction, allowed: (f64, f64)) -> Option<LowerBound> {
+        let ar = Arcs::within(pf, allowed);
         let layers = layers(&ar).ok()?;
         let q = ar.q;
         let last = layers.len().saturating_sub(1);

@@ -197,15 +197,33 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
     // this deepening; a large search loses at most the budget's time.
     let budget = (opts.max_states.min(super::bfs::EXACT_REACH_STATES) / 10) as u64
         * super::bfs::WORK_PER_STATE;
-    plan_robust_within(pf, opts, budget)
+    // (Backchaining over part of the push range costs `O(q^2 log q)` per
+    // stage, over all of it `O(q log q)`.)
+    let bound = if pf.classes() > SPAN_CLASSES {
+        Bound::Allowed
+    } else {
+        Bound::ReachSpan
+    };
+    plan_robust_within(pf, opts, budget, bound)
 }
 
-/// [`plan_robust`] with the deepening's budget of work `budget`.
+/// Which lower bound the layered search prunes by (both exact).
+#[derive(Clone, Copy, PartialEq)]
+enum Bound {
+    /// Over every push in the allowed range.
+    Allowed,
+    /// Over the pushes the fence's reach may take ([`lower_bound`]).
+    ReachSpan,
+}
+
+/// [`plan_robust`] with the deepening's budget of work `budget`, pruning by
+/// `bound`.
 #[allow(clippy::result_large_err)]
 fn plan_robust_within(
     pf: &PushFunction,
     opts: &PlanOptions,
     budget: u64,
+    bound: Bound,
 ) -> Result<RobustPlan, PlanOutcome> {
     let q = pf.classes();
     if q == 1 {
@@ -220,7 +238,12 @@ fn plan_robust_within(
         });
     }
     let not = || not_orientable(pf, opts);
-    let Some(lb) = LowerBound::new(pf, opts) else {
+    let sweeper = Sweeper::new(pf, opts);
+    let lb = match bound {
+        Bound::Allowed => LowerBound::new(pf, opts),
+        Bound::ReachSpan => lower_bound(pf, &sweeper),
+    };
+    let Some(lb) = lb else {
         return Err(not());
     };
     // The layers, deepened: a target length prunes the sets that cannot
@@ -233,7 +256,6 @@ fn plan_robust_within(
     // shortest length gives the same answer: a shortest plan's sets are
     // within it, the goals are taken at the first layer that has one, and
     // sets kept beyond the target reach none there.
-    let sweeper = Sweeper::new(pf, opts);
     let limits = tilt_table(pf);
     let mut target = lb.of(&(0..q).collect::<Vec<_>>());
     let (mut round, mut step) = (0, 1);
@@ -262,6 +284,18 @@ fn plan_robust_within(
             Layered::Short { cut: None } => return Err(not()),
         }
     }
+}
+
+/// The most classes for which the lower bound is taken over the pushes
+/// the fence's reach leaves ([`Bound::ReachSpan`]).
+const SPAN_CLASSES: usize = 64;
+
+/// The lower bound the layered search prunes by: minimum range 0, with
+/// pushes where the fence's reach may take one (every push the search
+/// takes lies there, so the bound holds for it); `None` when no plan
+/// exists even so.
+fn lower_bound(pf: &PushFunction, sweeper: &Sweeper) -> Option<LowerBound> {
+    LowerBound::within(pf, sweeper.reach_span())
 }
 
 /// "Not orientable", with what would work.
@@ -651,7 +685,7 @@ mod tests {
                     ..PlanOptions::default()
                 };
                 let deep = plan_robust(&pf, &opts);
-                let after = plan_robust_within(&pf, &opts, 0);
+                let after = plan_robust_within(&pf, &opts, 0, Bound::ReachSpan);
                 match (deep, after) {
                     (Ok(a), Ok(b)) => {
                         assert_eq!(a.plan, b.plan, "seed {seed} min {min}");
@@ -665,5 +699,59 @@ mod tests {
             }
         }
         assert!(compared > 30, "{compared}");
+    }
+
+    #[test]
+    fn the_bound_over_the_reachs_pushes_changes_no_plan() {
+        // Pruning by the bound over the pushes the fence's reach leaves
+        // finds what pruning by the bound over every push finds: the same
+        // most robust plan, figures and count of shortest plans. Short
+        // fences and slow returns make the reach bind.
+        let (mut compared, mut stronger) = (0, 0);
+        for seed in 0..36 {
+            let v = crate::part::samples::jittered_ngon(4 + seed as usize % 6, 40.0, 0.7, seed);
+            let Ok(part) = Part::new("p", &v, None) else {
+                continue;
+            };
+            let Ok(pf) = PushFunction::from_part(&part) else {
+                continue;
+            };
+            let r = super::super::reach::max_radius(&pf);
+            for (min, fence) in [(0.0, 0.0), (5.0, 0.0), (0.0, 4.0 * r), (2.0, 5.0 * r)] {
+                let mut opts = PlanOptions {
+                    min_range_deg: min,
+                    ..PlanOptions::default()
+                };
+                opts.machine.fence_length = fence;
+                let full = LowerBound::new(&pf, &opts)
+                    .map(|l| l.of(&(0..pf.classes()).collect::<Vec<_>>()));
+                let span = lower_bound(&pf, &Sweeper::new(&pf, &opts))
+                    .map(|l| l.of(&(0..pf.classes()).collect::<Vec<_>>()));
+                if span != full {
+                    stronger += 1;
+                }
+                let a = plan_robust_within(&pf, &opts, u64::MAX, Bound::ReachSpan);
+                let b = plan_robust_within(&pf, &opts, u64::MAX, Bound::Allowed);
+                match (a, b) {
+                    (Ok(a), Ok(b)) => {
+                        assert_eq!(a.plan, b.plan, "seed {seed} min {min} fence {fence}");
+                        assert_eq!(a.robustness, b.robustness);
+                        assert_eq!(a.shortest_plans, b.shortest_plans);
+                        compared += 1;
+                    }
+                    (Err(a), Err(b)) => assert_eq!(a, b, "seed {seed} min {min} fence {fence}"),
+                    (a, b) => panic!(
+                        "seed {seed} min {min} fence {fence}: {:?} vs {:?}",
+                        a.is_ok(),
+                        b.is_ok()
+                    ),
+                }
+            }
+        }
+        assert!(compared > 60, "{compared}");
+        assert!(
+            stronger > 10,
+            "the reach's bound was stronger {stronger} times"
+        );
     }
 }

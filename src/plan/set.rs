@@ -123,8 +123,16 @@ impl ClassSet {
     }
 
     /// The first 64 classes as a word.
+    #[inline]
     pub fn word0(&self) -> u64 {
         self.words().first().copied().unwrap_or(0)
+    }
+
+    /// Make the first 64 classes `w`'s bits (the rest stay as they are).
+    pub fn set_word0(&mut self, w: u64) {
+        if let Some(x) = self.words_mut().first_mut() {
+            *x = w;
+        }
     }
 
     /// Number of classes in the set.
@@ -186,6 +194,7 @@ impl SetIndex {
     }
 
     /// The node of `set` and its depth.
+    #[inline]
     pub(crate) fn get(&self, set: &ClassSet) -> Option<(usize, usize)> {
         let (id, depth) = match self {
             SetIndex::Dense(t) => t[set.word0() as usize],

@@ -38,6 +38,12 @@ pub struct Sweeper<'a> {
     /// The fence's reach, when the plan must respect it: actions whose
     /// release some possible orientation cannot make are not visited.
     reach: Option<ReachRule<'a>>,
+    /// For parts of at most 64 classes (else empty): `fine[i * q + c]` is
+    /// class `c`'s image, as a one-bit word, for pushes in the `i`-th
+    /// interval between consecutive cut points of all classes (`cuts`):
+    /// a state's successor on one of its ranges is the union of its
+    /// members' words on an interval inside it.
+    fine: Vec<u64>,
 }
 
 impl<'a> Sweeper<'a> {
@@ -54,9 +60,11 @@ impl<'a> Sweeper<'a> {
             })
             .collect();
         cuts.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let class: Vec<usize> = (0..pf.stable.len()).map(|j| pf.class_of(j)).collect();
         Sweeper {
             pf,
-            class: (0..pf.stable.len()).map(|j| pf.class_of(j)).collect(),
+            fine: fine_images(pf, &class, &cuts, (lo, hi)),
+            class,
             lo,
             hi,
             min_w: rad(opts.min_range_deg),
@@ -65,6 +73,87 @@ impl<'a> Sweeper<'a> {
                 .fence_reach
                 .then(|| ReachRule::new(pf, Fence::of(&opts.machine, pf))),
         }
+    }
+
+    /// An interval holding every push the search may take from any state
+    /// when the fence's reach filters them (the allowed range otherwise,
+    /// or when the scan is too long).
+    ///
+    /// A push taken is the midpoint of a valid range of its state, whose
+    /// ends are the allowed range's ends or cut points of the state's
+    /// classes, and every class of the state lands clear at it. So a
+    /// midpoint of two ends at which the classes of those ends do not
+    /// both land clear (or whose range is too narrow to be valid) is no
+    /// state's push. Scanning the midpoints from each end of the allowed
+    /// range inwards, the first one that may be a push bounds them all.
+    pub fn reach_span(&self) -> (f64, f64) {
+        let (lo, hi) = (self.lo, self.hi);
+        let Some(rule) = &self.reach else {
+            return (lo, hi);
+        };
+        // The ends: lo, every cut point (with its class), hi.
+        let ends: Vec<(f64, Option<usize>)> = std::iter::once((lo, None))
+            .chain(self.cuts.iter().map(|&(c, s)| (c, Some(s as usize))))
+            .chain(std::iter::once((hi, None)))
+            .collect();
+        let n = ends.len();
+        // A bounded scan (each step may land the part once or twice).
+        let budget = 16 * n;
+        if n > 1 << 12 {
+            return (lo, hi);
+        }
+        let may_push = |i: usize, j: usize| {
+            let (a, b) = (ends[i], ends[j]);
+            let w = b.0 - a.0;
+            if !(w > ANGLE_TOL && w >= self.min_w - 1e-12) {
+                return false;
+            }
+            let alpha = 0.5 * (a.0 + b.0);
+            [a.1, b.1].iter().flatten().all(|&c| rule.ok(&[c], alpha))
+        };
+        // Downwards from hi: pairs by decreasing sum, each end i with its
+        // partners j from the top.
+        let top = {
+            let mut heap: std::collections::BinaryHeap<Pair> = (0..n - 1)
+                .map(|i| Pair::new(ends[i].0 + ends[n - 1].0, i, n - 1))
+                .collect();
+            let mut found = None;
+            for _ in 0..budget {
+                let Some(p) = heap.pop() else { break };
+                if may_push(p.i, p.j) {
+                    found = Some(0.5 * p.sum);
+                    break;
+                }
+                if p.j > p.i + 1 {
+                    heap.push(Pair::new(ends[p.i].0 + ends[p.j - 1].0, p.i, p.j - 1));
+                }
+            }
+            found
+        };
+        // Upwards from lo: by increasing sum (a max-heap of negated sums).
+        let bottom = {
+            let mut heap: std::collections::BinaryHeap<Pair> = (1..n)
+                .map(|j| Pair::new(-(ends[0].0 + ends[j].0), 0, j))
+                .collect();
+            let mut found = None;
+            for _ in 0..budget {
+                let Some(p) = heap.pop() else { break };
+                if may_push(p.i, p.j) {
+                    found = Some(-0.5 * p.sum);
+                    break;
+                }
+                if p.i + 1 < p.j {
+                    heap.push(Pair::new(-(ends[p.i + 1].0 + ends[p.j].0), p.i + 1, p.j));
+                }
+            }
+            found
+        };
+        // (A scan that ran out of budget bounds nothing; the margin covers
+        // the rounding of degrees to radians in any later use.)
+        (
+            bottom.map_or(lo, |b| (b - 1e-9).max(lo)),
+            top.map_or(hi, |t| (t + 1e-9).min(hi)),
+        )
     }
 
     /// Whether actions are filtered by the fence's reach.
@@ -103,7 +192,77 @@ impl<'a> Sweeper<'a> {
     /// [`Sweeper::visit`] without the fence's reach: the caller checks
     /// [`Sweeper::allowed`] for the successors it keeps (the check is the
     /// costly part, and most successors are sets seen before).
-    pub fn visit_unchecked(&self, state: &[usize], mut f: impl FnMut((f64, f64), f64, &ClassSet)) {
+    pub fn visit_unchecked(&self, state: &[usize], f: impl FnMut((f64, f64), f64, &ClassSet)) {
+        if self.fine.is_empty() {
+            self.visit_moving(state, f);
+        } else {
+            self.visit_words(state, f);
+        }
+    }
+
+    /// [`Sweeper::visit_unchecked`] by the table of images ([`fine_images`]):
+    /// each valid range's successor is its members' images on one interval
+    /// of the finest partition inside it.
+    fn visit_words(&self, state: &[usize], mut f: impl FnMut((f64, f64), f64, &ClassSet)) {
+        let q = self.pf.classes();
+        let (lo, hi, min_w) = (self.lo, self.hi, self.min_w);
+        let word = state.iter().fold(0u64, |w, &s| w | 1 << s);
+        // The ranges' bounds (lo, the state's distinct cut points, hi), as
+        // [`Sweeper::visit_moving`] groups them, and for each range the
+        // finest interval just past its lower bound's last cut point (so
+        // past every cut point of the state up to it).
+        let mut bounds: Vec<f64> = Vec::with_capacity(state.len() * self.pf.divergent.len() + 2);
+        let mut fine_at: Vec<u32> = Vec::with_capacity(bounds.capacity());
+        // The state's cut points (gathered without a branch).
+        let mut ev: Vec<u32> = vec![0; self.cuts.len()];
+        let mut len = 0;
+        for (g, &(_, s)) in self.cuts.iter().enumerate() {
+            ev[len] = g as u32;
+            len += (word >> s & 1) as usize;
+        }
+        bounds.push(lo);
+        fine_at.push(0);
+        for &g in &ev[..len] {
+            let (g, c) = (g as usize, self.cuts[g as usize].0);
+            if c - bounds.last().copied().unwrap_or(lo) > ANGLE_TOL {
+                bounds.push(c);
+                fine_at.push(g as u32 + 1);
+            } else if let Some(last) = fine_at.last_mut() {
+                *last = g as u32 + 1;
+            }
+        }
+        bounds.push(hi);
+        let nr = fine_at.len();
+        let valid = |k: usize| {
+            let w = bounds[k + 1] - bounds[k];
+            w > ANGLE_TOL && w >= min_w - 1e-12
+        };
+        let Some(start) = (0..nr)
+            .filter(|&k| valid(k))
+            .max_by(|&a, &b| (bounds[a + 1] - bounds[a]).total_cmp(&(bounds[b + 1] - bounds[b])))
+        else {
+            return;
+        };
+        let mut set = ClassSet::empty(q);
+        // The sweep's order: the widest range, then outwards forwards and
+        // backwards.
+        for k in std::iter::once(start)
+            .chain(start + 1..nr)
+            .chain((0..start).rev())
+        {
+            if !valid(k) {
+                continue;
+            }
+            let row = &self.fine[fine_at[k] as usize * q..][..q];
+            set.set_word0(state.iter().fold(0u64, |w, &s| w | row[s]));
+            let r = (bounds[k], bounds[k + 1]);
+            f(r, 0.5 * (r.0 + r.1), &set);
+        }
+    }
+
+    /// [`Sweeper::visit_unchecked`] by moving the members' images across
+    /// the cut points (for parts of more than 64 classes).
+    fn visit_moving(&self, state: &[usize], mut f: impl FnMut((f64, f64), f64, &ClassSet)) {
         let pf = self.pf;
         let class = &self.class;
         let (lo, hi, min_w) = (self.lo, self.hi, self.min_w);
@@ -210,6 +369,93 @@ impl<'a> Sweeper<'a> {
     }
 }
 
+/// Two ends of ranges by the sum of their angles (ties: by index, so the
+/// scan's order is fixed).
+struct Pair {
+    sum: f64,
+    i: usize,
+    j: usize,
+}
+
+impl Pair {
+    fn new(sum: f64, i: usize, j: usize) -> Pair {
+        Pair { sum, i, j }
+    }
+}
+
+impl PartialEq for Pair {
+    fn eq(&self, other: &Pair) -> bool {
+        self.cmp(other) == std::cmp::Ordering::Equal
+    }
+}
+
+impl Eq for Pair {}
+
+impl PartialOrd for Pair {
+    fn partial_cmp(&self, other: &Pair) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for Pair {
+    fn cmp(&self, other: &Pair) -> std::cmp::Ordering {
+        self.sum
+            .total_cmp(&other.sum)
+            .then(other.i.cmp(&self.i))
+            .then(other.j.cmp(&self.j))
+    }
+}
+
+/// The image of every class on every interval between consecutive cut
+/// points `cuts` (all classes', sorted) in `allowed`, as one-bit words
+/// (`fine[i * q + c]`, interval `i` lying past cut points `0..i`); empty
+/// for more than 64 classes. A class's image moves to the previous stable
+/// edge at each of its own cut points, from its image at the middle of its
+/// widest interval between them.
+fn fine_images(
+    pf: &PushFunction,
+    class: &[usize],
+    cuts: &[(f64, u32)],
+    (lo, hi): (f64, f64),
+) -> Vec<u64> {
+    let q = pf.classes();
+    let m = pf.stable.len();
+    if q > 64 || m == 0 {
+        return Vec::new();
+    }
+    let nf = cuts.len() + 1;
+    let mut fine = vec![0u64; nf * q];
+    let mut own: Vec<usize> = Vec::new();
+    for c in 0..q {
+        own.clear();
+        own.extend((0..cuts.len()).filter(|&g| cuts[g].1 as usize == c));
+        // The class's own intervals: gap t lies between its cut points
+        // t - 1 and t (lo and hi at the ends).
+        let edge = |t: usize| match t {
+            0 => lo,
+            t if t > own.len() => hi,
+            t => cuts[own[t - 1]].0,
+        };
+        let widest = (0..=own.len())
+            .max_by(|&a, &b| (edge(a + 1) - edge(a)).total_cmp(&(edge(b + 1) - edge(b))))
+            .unwrap_or(0);
+        let mid = 0.5 * (edge(widest) + edge(widest + 1));
+        let Some(j0) = pf.push_index(pf.stable[c].angle - mid) else {
+            return Vec::new();
+        };
+        let mut t = 0;
+        for i in 0..nf {
+            while t < own.len() && own[t] < i {
+                t += 1;
+            }
+            // Past `t` of its cut points: `t - widest` steps down from j0.
+            let j = (j0 as isize - (t as isize - widest as isize)).rem_euclid(m as isize) as usize;
+            fine[i * q + c] = 1 << class[j];
+        }
+    }
+    fine
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -253,5 +499,51 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn every_push_the_fence_can_take_lies_in_the_reach_span() {
+        // Every valid action of every state (all subsets of the classes),
+        // with the reach, against the span the scan finds.
+        let mut narrowed = 0;
+        let mut pushes = 0;
+        for seed in 0..30 {
+            let v = jittered_ngon(4 + seed as usize % 5, 40.0, 0.6, seed);
+            let Ok(part) = Part::new("p", &v, None) else {
+                continue;
+            };
+            let pf = PushFunction::from_part(&part).unwrap();
+            let q = pf.classes();
+            if q > 9 {
+                continue;
+            }
+            let r = crate::plan::reach::max_radius(&pf);
+            for (min, fence) in [(0.0, 0.0), (5.0, 0.0), (0.0, 3.0 * r)] {
+                let mut opts = PlanOptions {
+                    min_range_deg: min,
+                    ..PlanOptions::default()
+                };
+                opts.machine.fence_length = fence;
+                let sw = Sweeper::new(&pf, &opts);
+                let (lo, hi) = sw.reach_span();
+                let (alo, ahi) = allowed_range(&opts);
+                assert!(alo <= lo && lo <= hi && hi <= ahi);
+                if lo > alo || hi < ahi {
+                    narrowed += 1;
+                }
+                for mask in 1u32..(1 << q) {
+                    let state: Vec<usize> = (0..q).filter(|i| mask >> i & 1 == 1).collect();
+                    sw.visit(&state, |_, alpha, _| {
+                        pushes += 1;
+                        assert!(
+                            lo <= alpha && alpha <= hi,
+                            "seed {seed}: push {alpha} outside {lo}..{hi}"
+                        );
+                    });
+                }
+            }
+        }
+        assert!(narrowed > 20, "{narrowed}");
+        assert!(pushes > 1000, "{pushes}");
     }
 }
