@@ -361,7 +361,7 @@ fn deepening(pf: &PushFunction, opts: &PlanOptions, sweeper: &Sweeper, prune: bo
     }
     // When not even minimum range 0 orients the part (backchaining, exact
     // and polynomial), no plan exists under any positive minimum range.
-    let Some(lb) = LowerBound::new(pf, opts) else {
+    let Some(lb) = super::robust::lower_bound(pf, opts, sweeper) else {
         return BfsResult::Exhausted { states: 0 };
     };
     let mut target = lb.of(&(0..q).collect::<Vec<_>>());
@@ -488,13 +488,23 @@ mod tests {
                 continue;
             }
             for preset in [Preset::Full, Preset::Right] {
-                for (min, reach) in [(0.0, false), (4.0, false), (0.0, true), (4.0, true)] {
-                    let opts = PlanOptions {
+                // (A fence of four radii, as well as the default eight,
+                // makes the reach's bound over its pushes bind harder.)
+                let r = crate::plan::reach::max_radius(&pf);
+                for (min, reach, fence) in [
+                    (0.0, false, 0.0),
+                    (4.0, false, 0.0),
+                    (0.0, true, 0.0),
+                    (4.0, true, 0.0),
+                    (0.0, true, 4.0 * r),
+                ] {
+                    let mut opts = PlanOptions {
                         min_range_deg: min,
                         fence_reach: reach,
                         max_states: 50_000,
                         ..PlanOptions::with_preset(preset)
                     };
+                    opts.machine.fence_length = fence;
                     if LowerBound::new(&pf, &opts).is_none() {
                         continue;
                     }

@@ -197,20 +197,14 @@ pub fn plan_robust(pf: &PushFunction, opts: &PlanOptions) -> Result<RobustPlan, 
     // this deepening; a large search loses at most the budget's time.
     let budget = (opts.max_states.min(super::bfs::EXACT_REACH_STATES) / 10) as u64
         * super::bfs::WORK_PER_STATE;
-    // (Backchaining over part of the push range costs `O(q^2 log q)` per
-    // stage, over all of it `O(q log q)`.)
-    let bound = if pf.classes() > SPAN_CLASSES {
-        Bound::Allowed
-    } else {
-        Bound::ReachSpan
-    };
-    plan_robust_within(pf, opts, budget, bound)
+    plan_robust_within(pf, opts, budget, Bound::ReachSpan)
 }
 
 /// Which lower bound the layered search prunes by (both exact).
 #[derive(Clone, Copy, PartialEq)]
 enum Bound {
-    /// Over every push in the allowed range.
+    /// Over every push in the allowed range (the tests' reference).
+    #[cfg(test)]
     Allowed,
     /// Over the pushes the fence's reach may take ([`lower_bound`]).
     ReachSpan,
@@ -240,8 +234,9 @@ fn plan_robust_within(
     let not = || not_orientable(pf, opts);
     let sweeper = Sweeper::new(pf, opts);
     let lb = match bound {
+        #[cfg(test)]
         Bound::Allowed => LowerBound::new(pf, opts),
-        Bound::ReachSpan => lower_bound(pf, &sweeper),
+        Bound::ReachSpan => lower_bound(pf, opts, &sweeper),
     };
     let Some(lb) = lb else {
         return Err(not());
@@ -287,14 +282,24 @@ fn plan_robust_within(
 }
 
 /// The most classes for which the lower bound is taken over the pushes
-/// the fence's reach leaves ([`Bound::ReachSpan`]).
+/// the fence's reach leaves: backchaining over part of the push range
+/// costs `O(q^2 log q)` per stage, over all of it `O(q log q)`.
 const SPAN_CLASSES: usize = 64;
 
-/// The lower bound the layered search prunes by: minimum range 0, with
-/// pushes where the fence's reach may take one (every push the search
-/// takes lies there, so the bound holds for it); `None` when no plan
-/// exists even so.
-fn lower_bound(pf: &PushFunction, sweeper: &Sweeper) -> Option<LowerBound> {
+/// The lower bound a search with `sweeper` prunes by: minimum range 0,
+/// with pushes where the fence's reach may take one
+/// ([`Sweeper::reach_span`]: every push the search takes lies there, so the
+/// bound holds for it; over the whole allowed range without the reach or
+/// beyond [`SPAN_CLASSES`] classes); `None` when no plan exists even so.
+/// Like the bound over every push it grows with the set.
+pub(super) fn lower_bound(
+    pf: &PushFunction,
+    opts: &PlanOptions,
+    sweeper: &Sweeper,
+) -> Option<LowerBound> {
+    if pf.classes() > SPAN_CLASSES || !sweeper.respects_reach() {
+        return LowerBound::new(pf, opts);
+    }
     LowerBound::within(pf, sweeper.reach_span())
 }
 
@@ -725,7 +730,7 @@ mod tests {
                 opts.machine.fence_length = fence;
                 let full = LowerBound::new(&pf, &opts)
                     .map(|l| l.of(&(0..pf.classes()).collect::<Vec<_>>()));
-                let span = lower_bound(&pf, &Sweeper::new(&pf, &opts))
+                let span = lower_bound(&pf, &opts, &Sweeper::new(&pf, &opts))
                     .map(|l| l.of(&(0..pf.classes()).collect::<Vec<_>>()));
                 if span != full {
                     stronger += 1;

@@ -102,10 +102,25 @@ impl<'a> Sweeper<'a> {
         if n > 1 << 12 {
             return (lo, hi);
         }
+        // Each class's cut points, in order.
+        let mut own: Vec<Vec<f64>> = vec![Vec::new(); self.pf.classes()];
+        for &(c, s) in &self.cuts {
+            own[s as usize].push(c);
+        }
         let may_push = |i: usize, j: usize| {
             let (a, b) = (ends[i], ends[j]);
             let w = b.0 - a.0;
             if !(w > ANGLE_TOL && w >= self.min_w - 1e-12) {
+                return false;
+            }
+            // A cut point of either class between the ends (past the
+            // grouping of nearby cut points) would end a range there.
+            let (x, y) = (a.0 + 2.0 * ANGLE_TOL, b.0 - 2.0 * ANGLE_TOL);
+            let inside = |c: usize| {
+                let k = own[c].partition_point(|&t| t <= x);
+                own[c].get(k).is_some_and(|&t| t < y)
+            };
+            if [a.1, b.1].iter().flatten().any(|&c| inside(c)) {
                 return false;
             }
             let alpha = 0.5 * (a.0 + b.0);
