@@ -44,6 +44,9 @@ pub struct Sweeper<'a> {
     /// a state's successor on one of its ranges is the union of its
     /// members' words on an interval inside it.
     fine: Vec<u64>,
+    /// The interval [`Sweeper::reach_span`] found, once asked: the fence's
+    /// reach takes no push outside it.
+    span: std::cell::Cell<Option<(f64, f64)>>,
 }
 
 impl<'a> Sweeper<'a> {
@@ -72,6 +75,7 @@ impl<'a> Sweeper<'a> {
             reach: opts
                 .fence_reach
                 .then(|| ReachRule::new(pf, Fence::of(&opts.machine, pf))),
+            span: std::cell::Cell::new(None),
         }
     }
 
@@ -107,10 +111,11 @@ impl<'a> Sweeper<'a> {
         for &(c, s) in &self.cuts {
             own[s as usize].push(c);
         }
+        let min_w = self.min_w;
         let may_push = |i: usize, j: usize| {
             let (a, b) = (ends[i], ends[j]);
             let w = b.0 - a.0;
-            if !(w > ANGLE_TOL && w >= self.min_w - 1e-12) {
+            if !(w > ANGLE_TOL && w >= min_w - 1e-12) {
                 return false;
             }
             // A cut point of either class between the ends (past the
@@ -128,47 +133,46 @@ impl<'a> Sweeper<'a> {
         };
         // Downwards from hi: pairs by decreasing sum, each end i with its
         // partners j from the top.
-        let top = {
+        let top = || {
             let mut heap: std::collections::BinaryHeap<Pair> = (0..n - 1)
                 .map(|i| Pair::new(ends[i].0 + ends[n - 1].0, i, n - 1))
                 .collect();
-            let mut found = None;
             for _ in 0..budget {
-                let Some(p) = heap.pop() else { break };
+                let p = heap.pop()?;
                 if may_push(p.i, p.j) {
-                    found = Some(0.5 * p.sum);
-                    break;
+                    return Some(0.5 * p.sum);
                 }
                 if p.j > p.i + 1 {
                     heap.push(Pair::new(ends[p.i].0 + ends[p.j - 1].0, p.i, p.j - 1));
                 }
             }
-            found
+            None
         };
         // Upwards from lo: by increasing sum (a max-heap of negated sums).
-        let bottom = {
+        let bottom = || {
             let mut heap: std::collections::BinaryHeap<Pair> = (1..n)
                 .map(|j| Pair::new(-(ends[0].0 + ends[j].0), 0, j))
                 .collect();
-            let mut found = None;
             for _ in 0..budget {
-                let Some(p) = heap.pop() else { break };
+                let p = heap.pop()?;
                 if may_push(p.i, p.j) {
-                    found = Some(-0.5 * p.sum);
-                    break;
+                    return Some(-0.5 * p.sum);
                 }
                 if p.i + 1 < p.j {
                     heap.push(Pair::new(-(ends[p.i + 1].0 + ends[p.j].0), p.i + 1, p.j));
                 }
             }
-            found
+            None
         };
+        let (bottom, top) = (bottom(), top());
         // (A scan that ran out of budget bounds nothing; the margin covers
-        // the rounding of degrees to radians in any later use.)
-        (
+        // any rounding in later uses.)
+        let span = (
             bottom.map_or(lo, |b| (b - 1e-9).max(lo)),
             top.map_or(hi, |t| (t + 1e-9).min(hi)),
-        )
+        );
+        self.span.set(Some(span));
+        span
     }
 
     /// Whether actions are filtered by the fence's reach.
@@ -201,7 +205,14 @@ impl<'a> Sweeper<'a> {
     /// Whether the fence can take push `alpha` from `state` (always, when
     /// the plan ignores the fence's reach).
     pub fn allowed(&self, state: &[usize], alpha: f64) -> bool {
-        self.reach.as_ref().is_none_or(|rr| rr.ok(state, alpha))
+        self.reach.as_ref().is_none_or(|rr| {
+            // (Outside the span, once found, no state's push is taken:
+            // no landing needed to say so.)
+            self.span
+                .get()
+                .is_none_or(|(lo, hi)| lo <= alpha && alpha <= hi)
+                && rr.ok(state, alpha)
+        })
     }
 
     /// [`Sweeper::visit`] without the fence's reach: the caller checks
