@@ -361,9 +361,12 @@ fn deepening(pf: &PushFunction, opts: &PlanOptions, sweeper: &Sweeper, prune: bo
     }
     // When not even minimum range 0 orients the part (backchaining, exact
     // and polynomial), no plan exists under any positive minimum range.
-    let Some(lb) = super::robust::lower_bound(pf, opts, sweeper) else {
+    let Some(mut lb) = LowerBound::new(pf, opts) else {
         return BfsResult::Exhausted { states: 0 };
     };
+    // The bound over the reach's pushes (stronger, but found by landings)
+    // once a pass with the bound over every push has found nothing.
+    let mut spanned = !sweeper.respects_reach();
     let mut target = lb.of(&(0..q).collect::<Vec<_>>());
     let mut step = 1;
     let mut work = 0;
@@ -388,6 +391,15 @@ fn deepening(pf: &PushFunction, opts: &PlanOptions, sweeper: &Sweeper, prune: bo
                     } else {
                         step *= 2;
                         target = next.max(target + step);
+                    }
+                    if !spanned {
+                        spanned = true;
+                        let Some(span) = super::robust::lower_bound(pf, opts, sweeper) else {
+                            return BfsResult::Exhausted { states };
+                        };
+                        lb = span;
+                        memo = BoundMemo::new(q);
+                        target = target.max(lb.of(&(0..q).collect::<Vec<_>>()));
                     }
                 }
                 None => return BfsResult::Exhausted { states },

@@ -233,14 +233,13 @@ fn plan_robust_within(
     }
     let not = || not_orientable(pf, opts);
     let sweeper = Sweeper::new(pf, opts);
-    let lb = match bound {
-        #[cfg(test)]
-        Bound::Allowed => LowerBound::new(pf, opts),
-        Bound::ReachSpan => lower_bound(pf, opts, &sweeper),
-    };
-    let Some(lb) = lb else {
+    let Some(mut lb) = LowerBound::new(pf, opts) else {
         return Err(not());
     };
+    // The bound over the reach's pushes is stronger, but finding them
+    // costs landings: it is taken once a round with the bound over every
+    // push has found nothing.
+    let mut spanned = bound != Bound::ReachSpan;
     // The layers, deepened: a target length prunes the sets that cannot
     // reach one orientation in the stages left (by the minimum-range-0
     // lower bound), exact, and keeps the layers small. A target too short
@@ -275,6 +274,15 @@ fn plan_robust_within(
                     step *= 2;
                     next.max(target + step)
                 };
+                if !spanned {
+                    spanned = true;
+                    let Some(span) = lower_bound(pf, opts, &sweeper) else {
+                        return Err(not());
+                    };
+                    lb = span;
+                    memo = BoundMemo::new(q);
+                    target = target.max(lb.of(&(0..q).collect::<Vec<_>>()));
+                }
             }
             Layered::Short { cut: None } => return Err(not()),
         }
