@@ -81,7 +81,7 @@ impl<'a> Sweeper<'a> {
 
     /// An interval holding every push the search may take from any state
     /// when the fence's reach filters them (the allowed range otherwise,
-    /// or when the scan is too long).
+    /// or for more than 4,095 cut points).
     ///
     /// A push taken is the midpoint of a valid range of its state, whose
     /// ends are the allowed range's ends or cut points of the state's
@@ -91,6 +91,12 @@ impl<'a> Sweeper<'a> {
     /// state's push. Scanning the midpoints from each end of the allowed
     /// range inwards, the first one that may be a push bounds them all.
     pub fn reach_span(&self) -> (f64, f64) {
+        self.reach_span_within(16)
+    }
+
+    /// [`Sweeper::reach_span`] with a scan of at most `per_end` steps per
+    /// end of a range, per end of the allowed range.
+    fn reach_span_within(&self, per_end: usize) -> (f64, f64) {
         let (lo, hi) = (self.lo, self.hi);
         let Some(rule) = &self.reach else {
             return (lo, hi);
@@ -101,8 +107,9 @@ impl<'a> Sweeper<'a> {
             .chain(std::iter::once((hi, None)))
             .collect();
         let n = ends.len();
-        // A bounded scan (each step may land the part once or twice).
-        let budget = 16 * n;
+        // A bounded scan (each step may land the part once or twice); one
+        // cut short bounds the pushes by the midpoints it has not reached.
+        let budget = per_end * n;
         if n > 1 << 12 {
             return (lo, hi);
         }
@@ -146,7 +153,7 @@ impl<'a> Sweeper<'a> {
                     heap.push(Pair::new(ends[p.i].0 + ends[p.j - 1].0, p.i, p.j - 1));
                 }
             }
-            None
+            heap.peek().map(|p| 0.5 * p.sum)
         };
         // Upwards from lo: by increasing sum (a max-heap of negated sums).
         let bottom = || {
@@ -162,11 +169,12 @@ impl<'a> Sweeper<'a> {
                     heap.push(Pair::new(-(ends[p.i + 1].0 + ends[p.j].0), p.i + 1, p.j));
                 }
             }
-            None
+            heap.peek().map(|p| -0.5 * p.sum)
         };
         let (bottom, top) = (bottom(), top());
-        // (A scan that ran out of budget bounds nothing; the margin covers
-        // any rounding in later uses.)
+        // (The pair of the range's own ends takes no landing, so a scan
+        // ends there at the latest; the margin covers any rounding in
+        // later uses.)
         let span = (
             bottom.map_or(lo, |b| (b - 1e-9).max(lo)),
             top.map_or(hi, |t| (t + 1e-9).min(hi)),
@@ -531,8 +539,7 @@ mod tests {
     fn every_push_the_fence_can_take_lies_in_the_reach_span() {
         // Every valid action of every state (all subsets of the classes),
         // with the reach, against the span the scan finds.
-        let mut narrowed = 0;
-        let mut pushes = 0;
+        let (mut narrowed, mut pushes, mut short) = (0, 0, 0);
         for seed in 0..30 {
             let v = jittered_ngon(4 + seed as usize % 5, 40.0, 0.6, seed);
             let Ok(part) = Part::new("p", &v, None) else {
@@ -550,10 +557,16 @@ mod tests {
                     ..PlanOptions::default()
                 };
                 opts.machine.fence_length = fence;
+                // A scan cut short bounds the pushes too, by less.
+                let (slo, shi) = Sweeper::new(&pf, &opts).reach_span_within(1);
                 let sw = Sweeper::new(&pf, &opts);
                 let (lo, hi) = sw.reach_span();
                 let (alo, ahi) = allowed_range(&opts);
                 assert!(alo <= lo && lo <= hi && hi <= ahi);
+                assert!(alo <= slo && slo <= lo && hi <= shi && shi <= ahi);
+                if (slo, shi) != (lo, hi) {
+                    short += 1;
+                }
                 if lo > alo || hi < ahi {
                     narrowed += 1;
                 }
@@ -566,10 +579,13 @@ mod tests {
                             "seed {seed}: push {alpha} outside {lo}..{hi}"
                         );
                     });
+                    // (The short scan's span holds the full one's, so it
+                    // holds these pushes too.)
                 }
             }
         }
         assert!(narrowed > 20, "{narrowed}");
         assert!(pushes > 1000, "{pushes}");
+        assert!(short > 5, "{short}");
     }
 }
