@@ -213,7 +213,8 @@ pub fn quick_plan(pf: &PushFunction, opts: &PlanOptions, states: usize) -> Optio
 /// asks, but a set is not kept when the stages already used plus the
 /// minimum-range-0 lower bound of what it still needs (exact on
 /// orientations alone, so a lower bound with the reach and any minimum
-/// range) exceed `target`. Every plan of at most `target` stages runs
+/// range; with the reach, after a first pass, over the pushes it may take,
+/// [`super::robust::lower_bound`]) exceed `target`. Every plan of at most `target` stages runs
 /// through kept sets only, and the kept sets are visited in the order of
 /// the unbounded search (the bound is monotone in the set: a set that holds
 /// a pruned one is pruned too, so dominance sees the same sets), so it
