@@ -680,6 +680,29 @@ mod tests {
         assert!(r.shortest_plans >= 1.0);
     }
 
+    /// Whether two searches both found a plan, after asserting they found
+    /// the same (plan, figures and count), or failed alike.
+    #[allow(clippy::result_large_err)]
+    fn same(
+        a: Result<RobustPlan, PlanOutcome>,
+        b: Result<RobustPlan, PlanOutcome>,
+        what: &str,
+    ) -> bool {
+        match (a, b) {
+            (Ok(a), Ok(b)) => {
+                assert_eq!(a.plan, b.plan, "{what}");
+                assert_eq!(a.robustness, b.robustness, "{what}");
+                assert_eq!(a.shortest_plans, b.shortest_plans, "{what}");
+                true
+            }
+            (Err(a), Err(b)) => {
+                assert_eq!(a, b, "{what}");
+                false
+            }
+            (a, b) => panic!("{what}: {:?} vs {:?}", a.is_ok(), b.is_ok()),
+        }
+    }
+
     #[test]
     fn the_deepened_search_and_the_search_after_the_breadth_first_one_agree() {
         // No budget: every part goes the breadth-first way at once.
@@ -699,16 +722,7 @@ mod tests {
                 };
                 let deep = plan_robust(&pf, &opts);
                 let after = plan_robust_within(&pf, &opts, 0, Bound::ReachSpan);
-                match (deep, after) {
-                    (Ok(a), Ok(b)) => {
-                        assert_eq!(a.plan, b.plan, "seed {seed} min {min}");
-                        assert_eq!(a.robustness, b.robustness);
-                        assert_eq!(a.shortest_plans, b.shortest_plans);
-                        compared += 1;
-                    }
-                    (Err(a), Err(b)) => assert_eq!(a, b, "seed {seed} min {min}"),
-                    (a, b) => panic!("seed {seed} min {min}: {:?} vs {:?}", a.is_ok(), b.is_ok()),
-                }
+                compared += usize::from(same(deep, after, &format!("seed {seed} min {min}")));
             }
         }
         assert!(compared > 30, "{compared}");
@@ -745,20 +759,8 @@ mod tests {
                 }
                 let a = plan_robust_within(&pf, &opts, u64::MAX, Bound::ReachSpan);
                 let b = plan_robust_within(&pf, &opts, u64::MAX, Bound::Allowed);
-                match (a, b) {
-                    (Ok(a), Ok(b)) => {
-                        assert_eq!(a.plan, b.plan, "seed {seed} min {min} fence {fence}");
-                        assert_eq!(a.robustness, b.robustness);
-                        assert_eq!(a.shortest_plans, b.shortest_plans);
-                        compared += 1;
-                    }
-                    (Err(a), Err(b)) => assert_eq!(a, b, "seed {seed} min {min} fence {fence}"),
-                    (a, b) => panic!(
-                        "seed {seed} min {min} fence {fence}: {:?} vs {:?}",
-                        a.is_ok(),
-                        b.is_ok()
-                    ),
-                }
+                let what = format!("seed {seed} min {min} fence {fence}");
+                compared += usize::from(same(a, b, &what));
             }
         }
         assert!(compared > 60, "{compared}");

@@ -267,14 +267,8 @@ impl<'a> Sweeper<'a> {
         }
         bounds.push(hi);
         let nr = fine_at.len();
-        let valid = |k: usize| {
-            let w = bounds[k + 1] - bounds[k];
-            w > ANGLE_TOL && w >= min_w - 1e-12
-        };
-        let Some(start) = (0..nr)
-            .filter(|&k| valid(k))
-            .max_by(|&a, &b| (bounds[a + 1] - bounds[a]).total_cmp(&(bounds[b + 1] - bounds[b])))
-        else {
+        let valid = |k: usize| valid_range(&bounds, k, min_w);
+        let Some(start) = widest_valid(&bounds, min_w) else {
             return;
         };
         let mut set = ClassSet::empty(q);
@@ -334,14 +328,8 @@ impl<'a> Sweeper<'a> {
         group_start.push(ev.len());
         bounds.push(hi);
         let nr = bounds.len() - 1;
-        let valid = |k: usize| {
-            let w = bounds[k + 1] - bounds[k];
-            w > ANGLE_TOL && w >= min_w - 1e-12
-        };
-        let Some(start) = (0..nr)
-            .filter(|&k| valid(k))
-            .max_by(|&a, &b| (bounds[a + 1] - bounds[a]).total_cmp(&(bounds[b + 1] - bounds[b])))
-        else {
+        let valid = |k: usize| valid_range(&bounds, k, min_w);
+        let Some(start) = widest_valid(&bounds, min_w) else {
             return;
         };
         let mid = 0.5 * (bounds[start] + bounds[start + 1]);
@@ -401,6 +389,20 @@ impl<'a> Sweeper<'a> {
             record(k, &set);
         }
     }
+}
+
+/// Whether range `k` of a sweep, from `bounds[k]` to `bounds[k + 1]`, is
+/// valid: wider than the angle tolerance and at least `min_w`.
+fn valid_range(bounds: &[f64], k: usize, min_w: f64) -> bool {
+    let w = bounds[k + 1] - bounds[k];
+    w > ANGLE_TOL && w >= min_w - 1e-12
+}
+
+/// The widest valid range of a sweep (the last of equals), where it starts.
+fn widest_valid(bounds: &[f64], min_w: f64) -> Option<usize> {
+    (0..bounds.len().saturating_sub(1))
+        .filter(|&k| valid_range(bounds, k, min_w))
+        .max_by(|&a, &b| (bounds[a + 1] - bounds[a]).total_cmp(&(bounds[b + 1] - bounds[b])))
 }
 
 /// Two ends of ranges by the sum of their angles (ties: by index, so the
