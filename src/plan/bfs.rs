@@ -214,12 +214,12 @@ pub fn quick_plan(pf: &PushFunction, opts: &PlanOptions, states: usize) -> Optio
 /// minimum-range-0 lower bound of what it still needs (exact on
 /// orientations alone, so a lower bound with the reach and any minimum
 /// range; with the reach, after a first pass, over the pushes it may take,
-/// [`super::robust::lower_bound`]) exceed `target`. Every plan of at most `target` stages runs
-/// through kept sets only, and the kept sets are visited in the order of
-/// the unbounded search (the bound is monotone in the set: a set that holds
-/// a pruned one is pruned too, so dominance sees the same sets), so it
-/// finds exactly the plan the unbounded search finds, when that plan has at
-/// most `target` stages.
+/// [`super::robust::lower_bound`]) exceed `target`. Every plan of at most
+/// `target` stages runs through kept sets only, and the kept sets are
+/// visited in the order of the unbounded search (the bound is monotone in
+/// the set: a set that holds a pruned one is pruned too, so dominance sees
+/// the same sets), so it finds exactly the plan the unbounded search
+/// finds, when that plan has at most `target` stages.
 struct Bounded<'a> {
     lb: &'a LowerBound,
     /// Each set's lower bound, once over every pass.
