@@ -14,7 +14,8 @@
 //! arc matters, so each layer is `O(q^2 log q)` for `q` classes.
 
 use super::{
-    ClassSet, Plan, PlanOptions, Planner, allowed_range, apply, assemble, equivalence_ranges,
+    ClassSet, Plan, PlanOptions, Planner, Sweeper, allowed_range, apply, assemble,
+    equivalence_ranges,
 };
 use crate::angle;
 use crate::mechanics::PushFunction;
@@ -372,6 +373,95 @@ impl BoundMemo {
             *slot = compute().min(usize::from(u16::MAX - 1)) as u16;
         }
         usize::from(*slot)
+    }
+}
+
+/// Rounds of a deepening search that take the next target as tight as
+/// the pruned sets allow, before the steps double.
+pub(crate) const TIGHT_ROUNDS: usize = 3;
+
+/// The most classes for which the lower bound is taken over the pushes
+/// the fence's reach leaves: backchaining over part of the push range
+/// costs `O(q^2 log q)` per stage, over all of it `O(q log q)`.
+const SPAN_CLASSES: usize = 64;
+
+/// The bound over the pushes the fence's reach may take from any state
+/// ([`Sweeper::reach_span`]): every push a search with `sweeper` takes lies
+/// there, so it holds for the search, and like the bound over every push
+/// it grows with the set. `None` when no plan exists even so.
+pub(crate) fn reach_bound(pf: &PushFunction, sweeper: &Sweeper) -> Option<LowerBound> {
+    LowerBound::within(pf, sweeper.reach_span())
+}
+
+/// The stage bounds a deepening search (the robust one's rounds, the
+/// breadth-first one's passes) tries, and the lower bound it prunes by.
+///
+/// The target starts at the lower bound of the whole set. After a round
+/// that found nothing it moves to the least `depth + bound` the round cut,
+/// for [`TIGHT_ROUNDS`] rounds, then past it by steps that double (any
+/// target at least the plan's length finds the same plan, so overshooting
+/// costs only time, and doubling keeps the rounds of a part with no plan
+/// few). The bound is backchaining's over every push; with the fence's
+/// reach, once a round has found nothing, it becomes the stronger one over
+/// the reach's pushes ([`reach_bound`]; finding them costs landings, which a
+/// part the first round settles does not pay).
+pub(crate) struct Deepening {
+    /// The bound pruned by.
+    pub(crate) lb: LowerBound,
+    /// Each set's bound, once over the rounds that use it.
+    pub(crate) memo: BoundMemo,
+    /// The stage bound of the next round.
+    pub(crate) target: usize,
+    round: usize,
+    step: usize,
+    /// Whether the bound over the reach's pushes is still to be taken.
+    span_pending: bool,
+}
+
+impl Deepening {
+    /// The first round's, for a search with `sweeper`; the bound over the
+    /// reach's pushes is taken later when `span` and the sweeper respects
+    /// the reach. `None` when not even minimum range 0 orients the part.
+    pub(crate) fn new(
+        pf: &PushFunction,
+        opts: &PlanOptions,
+        sweeper: &Sweeper,
+        span: bool,
+    ) -> Option<Deepening> {
+        let q = pf.classes();
+        let lb = LowerBound::new(pf, opts)?;
+        Some(Deepening {
+            target: lb.of(&(0..q).collect::<Vec<_>>()),
+            lb,
+            memo: BoundMemo::new(q),
+            round: 0,
+            step: 1,
+            span_pending: span && sweeper.respects_reach() && q <= SPAN_CLASSES,
+        })
+    }
+
+    /// Move to the next round after one that found nothing and cut sets
+    /// needing at least `next` stages; `false` when the bound over the
+    /// reach's pushes shows that no plan exists.
+    pub(crate) fn advance(&mut self, pf: &PushFunction, sweeper: &Sweeper, next: usize) -> bool {
+        self.round += 1;
+        self.target = if self.round <= TIGHT_ROUNDS {
+            next
+        } else {
+            self.step *= 2;
+            next.max(self.target + self.step)
+        };
+        if self.span_pending {
+            self.span_pending = false;
+            let Some(lb) = reach_bound(pf, sweeper) else {
+                return false;
+            };
+            let q = pf.classes();
+            self.target = self.target.max(lb.of(&(0..q).collect::<Vec<_>>()));
+            self.lb = lb;
+            self.memo = BoundMemo::new(q);
+        }
+        true
     }
 }
 

@@ -8,7 +8,7 @@
 //! dominance pruning, and an early answer from backchaining when not even
 //! minimum range 0 can orient the part.
 
-use super::backchain::{BoundMemo, LowerBound};
+use super::backchain::{BoundMemo, Deepening, LowerBound};
 use super::{ClassSet, Plan, PlanOptions, Planner, Sweeper, assemble};
 use crate::mechanics::PushFunction;
 
@@ -214,7 +214,7 @@ pub fn quick_plan(pf: &PushFunction, opts: &PlanOptions, states: usize) -> Optio
 /// minimum-range-0 lower bound of what it still needs (exact on
 /// orientations alone, so a lower bound with the reach and any minimum
 /// range; with the reach, after a first pass, over the pushes it may take,
-/// [`super::robust::lower_bound`]) exceed `target`. Every plan of at most
+/// [`super::backchain::reach_bound`]) exceed `target`. Every plan of at most
 /// `target` stages runs through kept sets only, and the kept sets are
 /// visited in the order of the unbounded search (the bound is monotone in
 /// the set: a set that holds a pruned one is pruned too, so dominance sees
@@ -346,10 +346,10 @@ pub const WORK_PER_STATE: u64 = 3000;
 
 /// The search by deepening stage bounds: the bound starts at the lower
 /// bound of the whole set and moves to the least value the previous pass
-/// cut, for the robust search's [`super::robust::TIGHT_ROUNDS`] passes, then
-/// past it by steps that double (any bound at least the plan's length finds
-/// the same plan, see [`Bounded`], so overshooting costs only time, and
-/// doubling keeps the passes of a part with no plan few). Each pass visits
+/// cut, for [`super::backchain::TIGHT_ROUNDS`] passes, then past it by
+/// steps that double (any bound at least the plan's length finds the same
+/// plan, see [`Bounded`], so overshooting costs only time, and doubling
+/// keeps the passes of a part with no plan few; [`Deepening`]). Each pass visits
 /// only sets that can still make it in time. The state bound applies to
 /// each pass.
 fn deepening(pf: &PushFunction, opts: &PlanOptions, sweeper: &Sweeper, prune: bool) -> BfsResult {
@@ -362,48 +362,25 @@ fn deepening(pf: &PushFunction, opts: &PlanOptions, sweeper: &Sweeper, prune: bo
     }
     // When not even minimum range 0 orients the part (backchaining, exact
     // and polynomial), no plan exists under any positive minimum range.
-    let Some(mut lb) = LowerBound::new(pf, opts) else {
+    let Some(mut deep) = Deepening::new(pf, opts, sweeper, true) else {
         return BfsResult::Exhausted { states: 0 };
     };
-    // The bound over the reach's pushes (stronger, but found by landings)
-    // once a pass with the bound over every push has found nothing.
-    let mut spanned = !sweeper.respects_reach();
-    let mut target = lb.of(&(0..q).collect::<Vec<_>>());
-    let mut step = 1;
     let mut work = 0;
-    let mut memo = BoundMemo::new(q);
-    let mut round = 0;
     loop {
-        round += 1;
         let mut bound = Bounded {
-            lb: &lb,
-            memo: &mut memo,
-            target,
+            lb: &deep.lb,
+            memo: &mut deep.memo,
+            target: deep.target,
             cut: None,
             work,
         };
         let found = bfs_with(pf, opts, prune, sweeper, &mut bound);
+        let cut = bound.cut;
         work = bound.work;
         match found {
-            BfsResult::Exhausted { states } => match bound.cut {
-                Some(next) => {
-                    if round <= super::robust::TIGHT_ROUNDS {
-                        target = next;
-                    } else {
-                        step *= 2;
-                        target = next.max(target + step);
-                    }
-                    if !spanned {
-                        spanned = true;
-                        let Some(span) = super::robust::lower_bound(pf, opts, sweeper) else {
-                            return BfsResult::Exhausted { states };
-                        };
-                        lb = span;
-                        memo = BoundMemo::new(q);
-                        target = target.max(lb.of(&(0..q).collect::<Vec<_>>()));
-                    }
-                }
-                None => return BfsResult::Exhausted { states },
+            BfsResult::Exhausted { states } => match cut {
+                Some(next) if deep.advance(pf, sweeper, next) => {}
+                _ => return BfsResult::Exhausted { states },
             },
             other => return other,
         }

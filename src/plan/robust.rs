@@ -16,7 +16,7 @@
 
 use rustc_hash::FxHashMap;
 
-use super::backchain::{BoundMemo, LowerBound};
+use super::backchain::{BoundMemo, Deepening, LowerBound};
 use super::set::SetIndex;
 use super::{
     ClassSet, Plan, PlanOptions, PlanOutcome, Planner, Sweeper, assemble, explain_failure, members,
@@ -206,7 +206,8 @@ enum Bound {
     /// Over every push in the allowed range (the tests' reference).
     #[cfg(test)]
     Allowed,
-    /// Over the pushes the fence's reach may take ([`lower_bound`]).
+    /// Over the pushes the fence's reach may take, once a round has found
+    /// nothing ([`Deepening`]).
     ReachSpan,
 }
 
@@ -233,82 +234,42 @@ fn plan_robust_within(
     }
     let not = || not_orientable(pf, opts);
     let sweeper = Sweeper::new(pf, opts);
-    let Some(mut lb) = LowerBound::new(pf, opts) else {
-        return Err(not());
-    };
-    // The bound over the reach's pushes is stronger, but finding them
-    // costs landings: it is taken once a round with the bound over every
-    // push has found nothing.
-    let mut spanned = bound != Bound::ReachSpan;
     // The layers, deepened: a target length prunes the sets that cannot
     // reach one orientation in the stages left (by the minimum-range-0
     // lower bound), exact, and keeps the layers small. A target too short
     // finds nothing; the next is the least length a pruned set still
     // allows (a tight target prunes most), and after a few rounds it
     // grows by doubling steps too (as the breadth-first search's), so a
-    // part no plan orients costs few rounds. A target at or past the
-    // shortest length gives the same answer: a shortest plan's sets are
-    // within it, the goals are taken at the first layer that has one, and
-    // sets kept beyond the target reach none there.
+    // part no plan orients costs few rounds ([`Deepening`]). A target at
+    // or past the shortest length gives the same answer: a shortest plan's
+    // sets are within it, the goals are taken at the first layer that has
+    // one, and sets kept beyond the target reach none there.
+    let Some(mut deep) = Deepening::new(pf, opts, &sweeper, bound == Bound::ReachSpan) else {
+        return Err(not());
+    };
     let limits = tilt_table(pf);
-    let mut target = lb.of(&(0..q).collect::<Vec<_>>());
-    let (mut round, mut step) = (0, 1);
     let mut work = 0u64;
-    let mut memo = BoundMemo::new(q);
     loop {
         match layered(
             pf,
             opts,
-            (&sweeper, &lb, &limits),
-            target,
+            (&sweeper, &deep.lb, &limits),
+            deep.target,
             (&mut work, budget),
-            &mut memo,
+            &mut deep.memo,
         ) {
             Layered::Found(r) => return r,
-            Layered::Large => return after_bfs(pf, opts, (&sweeper, &lb, &limits), &mut memo),
+            Layered::Large => {
+                return after_bfs(pf, opts, (&sweeper, &deep.lb, &limits), &mut deep.memo);
+            }
             Layered::Short { cut: Some(next) } => {
-                round += 1;
-                target = if round <= TIGHT_ROUNDS {
-                    next
-                } else {
-                    step *= 2;
-                    next.max(target + step)
-                };
-                if !spanned {
-                    spanned = true;
-                    let Some(span) = lower_bound(pf, opts, &sweeper) else {
-                        return Err(not());
-                    };
-                    lb = span;
-                    memo = BoundMemo::new(q);
-                    target = target.max(lb.of(&(0..q).collect::<Vec<_>>()));
+                if !deep.advance(pf, &sweeper, next) {
+                    return Err(not());
                 }
             }
             Layered::Short { cut: None } => return Err(not()),
         }
     }
-}
-
-/// The most classes for which the lower bound is taken over the pushes
-/// the fence's reach leaves: backchaining over part of the push range
-/// costs `O(q^2 log q)` per stage, over all of it `O(q log q)`.
-const SPAN_CLASSES: usize = 64;
-
-/// The lower bound a search with `sweeper` prunes by: minimum range 0,
-/// with pushes where the fence's reach may take one
-/// ([`Sweeper::reach_span`]: every push the search takes lies there, so the
-/// bound holds for it; over the whole allowed range without the reach or
-/// beyond [`SPAN_CLASSES`] classes); `None` when no plan exists even so.
-/// Like the bound over every push it grows with the set.
-pub(super) fn lower_bound(
-    pf: &PushFunction,
-    opts: &PlanOptions,
-    sweeper: &Sweeper,
-) -> Option<LowerBound> {
-    if pf.classes() > SPAN_CLASSES || !sweeper.respects_reach() {
-        return LowerBound::new(pf, opts);
-    }
-    LowerBound::within(pf, sweeper.reach_span())
 }
 
 /// "Not orientable", with what would work.
@@ -361,10 +322,6 @@ fn after_bfs(
         Layered::Short { .. } | Layered::Large => Err(not_orientable(pf, opts)),
     }
 }
-
-/// Rounds of the layered search that take the next target as tight as the
-/// pruned sets allow, before the steps double.
-pub(super) const TIGHT_ROUNDS: usize = 3;
 
 /// What one deepening of the layered search found.
 // (Called a few times per planning request.)
@@ -752,7 +709,7 @@ mod tests {
                 opts.machine.fence_length = fence;
                 let full = LowerBound::new(&pf, &opts)
                     .map(|l| l.of(&(0..pf.classes()).collect::<Vec<_>>()));
-                let span = lower_bound(&pf, &opts, &Sweeper::new(&pf, &opts))
+                let span = super::super::backchain::reach_bound(&pf, &Sweeper::new(&pf, &opts))
                     .map(|l| l.of(&(0..pf.classes()).collect::<Vec<_>>()));
                 if span != full {
                     stronger += 1;
