@@ -16,9 +16,17 @@ pub fn plan(pf: &PushFunction, opts: &PlanOptions) -> PlanOutcome {
         bfs::BfsResult::Cancelled => cancelled(),
         bfs::BfsResult::Limit { states } => PlanOutcome::SearchLimit {
             states,
-            reason: format!(
-                "search limit reached after {states} states without a plan; raise --max-states, or plan with --min-range 0 (backchaining, polynomial)"
-            ),
+            // (At minimum range 0 already, backchaining's plan was one the
+            // fence's reach refused: no use suggesting it.)
+            reason: if opts.min_range_deg > 0.0 {
+                format!(
+                    "search limit reached after {states} states without a plan; raise --max-states, or plan with --min-range 0 (backchaining, polynomial)"
+                )
+            } else {
+                format!(
+                    "search limit reached after {states} states without a plan; raise --max-states"
+                )
+            },
         },
     }
 }
@@ -197,5 +205,30 @@ fn backchain_or_bfs(pf: &PushFunction, opts: &PlanOptions) -> Option<Plan> {
     match bfs::plan_bfs(pf, opts) {
         bfs::BfsResult::Found(p) => Some(*p),
         _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::part::Part;
+    use crate::part::samples::jittered_ngon;
+
+    #[test]
+    fn a_search_limit_suggests_minimum_range_0_only_above_it() {
+        let part = Part::new("p", &jittered_ngon(7, 40.0, 0.6, 3), None).unwrap();
+        let pf = PushFunction::from_part(&part).unwrap();
+        for (min, suggests) in [(5.0, true), (0.0, false)] {
+            let opts = PlanOptions {
+                min_range_deg: min,
+                max_states: 2,
+                ..PlanOptions::default()
+            };
+            let PlanOutcome::SearchLimit { reason, .. } = plan(&pf, &opts) else {
+                panic!("min {min}: no search limit at 2 states");
+            };
+            assert!(reason.starts_with("search limit reached"), "{reason}");
+            assert_eq!(reason.contains("--min-range 0"), suggests, "{reason}");
+        }
     }
 }
