@@ -548,6 +548,7 @@ fn batch_cmd(
     let jobs = match jobs {
         Some(0) => return Err(msg("--jobs 0: give at least one job")),
         Some(n) => n.min(parts.len().max(1)),
+        None if parts.len() <= 1 => 1,
         None => std::thread::available_parallelism()
             .map_or(1, |n| n.get())
             .min(parts.len().max(1)),
@@ -559,23 +560,30 @@ fn batch_cmd(
     let pb = progress_bar(parts.len(), parts.len() > 1, "parts");
     let next = AtomicUsize::new(0);
     let rows: Mutex<Vec<Option<out::batch::Row>>> = Mutex::new(vec![None; parts.len()]);
-    std::thread::scope(|s| {
-        for _ in 0..jobs {
-            s.spawn(|| {
-                loop {
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(path) = parts.get(i) else { break };
-                    let row = batch_row(path, args, analysis);
-                    if let Ok(mut r) = rows.lock() {
-                        r[i] = Some(row);
-                    }
-                    if let Some(p) = &pb {
-                        p.inc(1);
-                    }
-                }
-            });
+    let work = || {
+        loop {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            let Some(path) = parts.get(i) else { break };
+            let row = batch_row(path, args, analysis);
+            if let Ok(mut r) = rows.lock() {
+                r[i] = Some(row);
+            }
+            if let Some(p) = &pb {
+                p.inc(1);
+            }
         }
-    });
+    };
+    // One job runs on this thread (a worker's start and its own heap cost
+    // a one-part batch a millisecond).
+    if jobs == 1 {
+        work();
+    } else {
+        std::thread::scope(|s| {
+            for _ in 0..jobs {
+                s.spawn(work);
+            }
+        });
+    }
     if let Some(p) = &pb {
         p.finish_and_clear();
     }

@@ -123,6 +123,8 @@ pub struct PushFunction {
     /// For the gap between divergent `j - 1` and `j` (gap 0 wraps), the
     /// stable edge inside it.
     gap_stable: Vec<usize>,
+    /// The hull's largest distance from the center ([`PushFunction::hull_radius`]).
+    hull_radius: f64,
 }
 
 fn sign(x: f64) -> i8 {
@@ -385,7 +387,9 @@ impl PushFunction {
             .iter()
             .map(|&n| angle::ccw_dist(normals[0], n))
             .collect();
+        let hull_radius = hull.iter().map(|p| (p - c).norm()).fold(0.0, f64::max);
         let mut pf = PushFunction {
+            hull_radius,
             hull,
             center: c,
             normals,
@@ -402,6 +406,12 @@ impl PushFunction {
         pf.link_basins();
         pf.period_k = pf.compute_symmetry();
         Ok(pf)
+    }
+
+    /// The hull's largest distance from the center (the part's, as every
+    /// farthest point of a polygon is a vertex of its hull).
+    pub fn hull_radius(&self) -> f64 {
+        self.hull_radius
     }
 
     /// Largest `k` such that rotating the step structure by `2π/k` maps it

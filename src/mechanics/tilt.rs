@@ -131,11 +131,7 @@ pub fn tilt_limit(pf: &PushFunction, edge: usize, stop: Stop) -> f64 {
             yhi = yhi.max(y);
         }
     }
-    let scale = pf
-        .hull
-        .iter()
-        .map(|p| (p - pf.center).norm())
-        .fold(h, f64::max);
+    let scale = pf.hull_radius().max(h);
     let tol = 1e-9 * scale;
     let ys = h.clamp(ylo, yhi);
     if (ys - h).abs() <= tol {

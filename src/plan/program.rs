@@ -27,7 +27,7 @@ use super::replay::Trace;
 use crate::angle::{deg, rad};
 use crate::machine::Machine;
 use crate::mechanics::PushFunction;
-use crate::mechanics::catch::catch_bound;
+use crate::mechanics::catch::catch_distance;
 use crate::mechanics::tilt::{Stop, TiltDir, slide_time};
 use crate::part::Part;
 
@@ -217,11 +217,13 @@ pub fn tilt_phases(dir: TiltDir, phi: f64, l: f64, m: &Machine, row: &str) -> Ve
 /// orientation (the paper's "long enough").
 pub fn initial_budget(part: &Part, pf: &PushFunction, m: &Machine) -> f64 {
     let margin = rad(m.start_margin_deg);
+    // (The worst case's `rho`, DOMAIN.md: [`crate::mechanics::catch::catch_bound`]'s.)
+    let rho = part.max_radius();
     let worst = pf
         .divergent
         .iter()
         .flat_map(|d| [d.angle + margin, d.angle - margin])
-        .filter_map(|t| catch_bound(pf, part, t))
+        .filter_map(|t| catch_distance(pf, t, rho).map(|(_, y)| y))
         .fold(0.0, f64::max);
     (worst + m.start_height) / m.belt_speed
 }
@@ -231,6 +233,10 @@ impl FenceProgram {
     /// trace gives them, holds for the orientations possible at each step.
     pub fn new(trace: &Trace, part: &Part, pf: &PushFunction, m: &Machine) -> FenceProgram {
         let l = m.fence_len(part);
+        // (What every catch's bound and release share, found once: the
+        // part's largest radius takes a pass over its outline.)
+        let rho = part.max_radius();
+        let fence = super::reach::Fence::new(m, l);
         let v = m.belt_speed;
         let wp = rad(m.push_speed_deg);
         let mut steps = Vec::with_capacity(3 * trace.stages.len() + 2);
@@ -291,9 +297,9 @@ impl FenceProgram {
             let budget = members(pf, &s.before)
                 .iter()
                 .map(|&j| {
-                    let r = release(pf, m, j, at_stop(part, pf, m, j, stop), c.push);
+                    let r = release(pf, m, j, fence.at_stop(pf, j, stop), c.push);
                     let drift = (r.drop / v - tp).max(0.0);
-                    catch_bound(pf, part, r.theta).map_or(0.0, |y| drift + y / v)
+                    catch_distance(pf, r.theta, rho).map_or(0.0, |(_, y)| drift + y / v)
                 })
                 .fold(0.0, f64::max);
             catch_budgets.push(budget);

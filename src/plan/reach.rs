@@ -57,10 +57,7 @@ pub struct Fence {
 /// The largest distance from the center of friction to the part: the part's
 /// `max_radius` (the farthest point of a polygon is a hull vertex).
 pub fn max_radius(pf: &PushFunction) -> f64 {
-    pf.hull
-        .iter()
-        .map(|p| (p - pf.center).norm())
-        .fold(0.0, f64::max)
+    pf.hull_radius()
 }
 
 impl Fence {

@@ -121,7 +121,13 @@ pub fn tilt_limit_lower(pf: &PushFunction, edge: usize, stop: Stop, r: f64) -> f
 /// Whether `plan` works for every center within `r` of the nominal one
 /// (with `tilts`, also that no tilt exceeds any edge's limit).
 pub fn works_for_radius(pf: &PushFunction, plan: &Plan, r: f64, tilts: bool) -> bool {
-    if r >= stability_radius(pf) {
+    works_within(pf, plan, (r, stability_radius(pf)), tilts)
+}
+
+/// [`works_for_radius`] with the part's [`stability_radius`] `limit` given
+/// (a pass over the hull, which a bisection need not repeat).
+fn works_within(pf: &PushFunction, plan: &Plan, (r, limit): (f64, f64), tilts: bool) -> bool {
+    if r >= limit {
         return false;
     }
     let zones: Vec<(f64, f64)> = pf
@@ -164,18 +170,14 @@ pub fn works_for_radius(pf: &PushFunction, plan: &Plan, r: f64, tilts: bool) -> 
 /// tolerance of the pushes and catches alone.
 pub fn center_tolerance(pf: &PushFunction, plan: &Plan, tilts: bool) -> f64 {
     let hi0 = stability_radius(pf);
-    if !works_for_radius(pf, plan, 0.0, tilts) {
+    if !works_within(pf, plan, (0.0, hi0), tilts) {
         return 0.0;
     }
     let (mut lo, mut hi) = (0.0, hi0);
-    let size = pf
-        .hull
-        .iter()
-        .map(|p| (p - pf.center).norm())
-        .fold(0.0, f64::max);
+    let size = pf.hull_radius();
     while hi - lo > 1e-6 * size {
         let mid = 0.5 * (lo + hi);
-        if works_for_radius(pf, plan, mid, tilts) {
+        if works_within(pf, plan, (mid, hi0), tilts) {
             lo = mid;
         } else {
             hi = mid;

@@ -163,11 +163,7 @@ pub fn largest_radius(pf: &PushFunction, opts: &PlanOptions) -> f64 {
         return 0.0;
     }
     let (mut lo, mut hi) = (0.0, stability_radius(pf));
-    let size = pf
-        .hull
-        .iter()
-        .map(|p| (p - pf.center).norm())
-        .fold(0.0, f64::max);
+    let size = pf.hull_radius();
     while hi - lo > 1e-4 * size {
         let mid = 0.5 * (lo + hi);
         if exists(pf, opts, mid) {

@@ -234,11 +234,7 @@ pub fn resting_on(
     let o = pivot.fence_point(fence_angle, 0.0, 0.0);
     let up = nalgebra::Vector2::new(-fence_angle.sin(), fence_angle.cos());
     let w = (center - o).dot(&up);
-    let r_max = pf
-        .hull
-        .iter()
-        .map(|v| (v - pf.center).norm())
-        .fold(0.0, f64::max);
+    let r_max = pf.hull_radius();
     pf.stable.iter().position(|s| {
         crate::angle::circ_dist(theta, s.angle) <= FLUSH_TOL.0
             && (w - pf.radius(s.angle)).abs() <= FLUSH_TOL.1 * r_max
