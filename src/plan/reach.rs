@@ -287,9 +287,18 @@ impl<'a> Lander<'a> {
         let o0 = fence.pivot.fence_point_sc(alpha, sc, 0.0, 0.0);
         // The hull about the center at the release (built only when the
         // support function cannot settle a step of the return).
-        let pts = || -> Vec<Vector2<f64>> {
-            let rot = Rotation2::new(alpha - FRAC_PI_2 - s);
-            pf.hull.iter().map(|p| rot * (p - pf.center)).collect()
+        let rot = Rotation2::new(alpha - FRAC_PI_2 - s);
+        let pts =
+            || -> Vec<Vector2<f64>> { pf.hull.iter().map(|p| rot * (p - pf.center)).collect() };
+        // One of them, and the one lowest toward the fence's line at fence
+        // angle `a` (a crossing's chord is found from these).
+        let point = |i: usize| rot * (pf.hull[i] - pf.center);
+        let lowest = |a: f64| pf.support_vertex(s - alpha + a);
+        let hull = HullAt {
+            all: &pts,
+            len: pf.hull.len(),
+            point: &point,
+            lowest: &lowest,
         };
         let theta = s - alpha;
         // (Only asked for when the fence meets the part.)
@@ -300,7 +309,7 @@ impl<'a> Lander<'a> {
         let miss = return_meets(
             fence,
             (center0, o0),
-            &pts,
+            &hull,
             (r, &support),
             alpha,
             tol,
@@ -413,7 +422,7 @@ fn end_margin(half: f64, extent: (f64, f64)) -> (f64, Stop) {
 fn return_meets(
     fence: &Fence,
     (center0, o0): (Point2<f64>, Point2<f64>),
-    hull: &dyn Fn() -> Vec<Vector2<f64>>,
+    hull: &HullAt,
     (r, support): (f64, &dyn Fn(f64) -> f64),
     alpha: f64,
     tol: f64,
@@ -524,12 +533,33 @@ fn return_meets(
                 k += 1;
                 continue;
             }
+            // The fence's line crosses the hull, but the hull's extent
+            // along it does not say whether within the fence: the chord
+            // does, from the two edges the line crosses (what the points
+            // below would find, to the bit, when those edges' ends are
+            // clear of the line).
+            if clear(wmin, -tol)
+                && clear(wmax, tol)
+                && wmin < -tol
+                && wmax > tol
+                && let Some((ulo, uhi)) = chord(hull, a, (uc, wc, sn, cs), eps)
+            {
+                if ulo < half && uhi > -half {
+                    if above && a.abs() <= soft() {
+                        return None;
+                    }
+                    return Some(Miss::Met { fence_deg: deg(a) });
+                }
+                above = false;
+                k += 1;
+                continue;
+            }
         }
         // The hull in the fence's frame: the part meets the fence when the
         // fence's line crosses it within the fence.
         let (mut wmin, mut wmax) = (f64::INFINITY, f64::NEG_INFINITY);
         let (mut ulo, mut uhi) = (f64::INFINITY, f64::NEG_INFINITY);
-        let pts = pts.get_or_insert_with(hull);
+        let pts = pts.get_or_insert_with(hull.all);
         let m = pts.len();
         uw.clear();
         uw.extend(
@@ -574,6 +604,59 @@ fn return_meets(
         k += 1;
     }
     None
+}
+
+/// The hull about the center at a release: all its points (in order), one
+/// of them, and which is lowest toward the fence's line at a fence angle.
+struct HullAt<'h> {
+    all: &'h dyn Fn() -> Vec<Vector2<f64>>,
+    len: usize,
+    point: &'h dyn Fn(usize) -> Vector2<f64>,
+    lowest: &'h dyn Fn(f64) -> usize,
+}
+
+/// Where the fence's line at angle `a` crosses the hull (its frame's
+/// origin at `(uc, wc)` from the hull's, `(sn, cs)` the angle's sine and
+/// cosine): the chord's ends along the fence, by bisection of the hull's
+/// two chains between its lowest and highest points (the height over the
+/// line rises along one and falls along the other). The scan of every
+/// edge finds the same two edges, and so the same ends to the bit, when
+/// their points are clear of the line by `eps` (far more than the
+/// rounding of the heights); `None` when they are not.
+fn chord(
+    hull: &HullAt,
+    a: f64,
+    (uc, wc, sn, cs): (f64, f64, f64, f64),
+    eps: f64,
+) -> Option<(f64, f64)> {
+    let m = hull.len;
+    let uw = |i: usize| {
+        let p = (hull.point)(i % m);
+        (uc + p.x * cs + p.y * sn, wc - p.x * sn + p.y * cs)
+    };
+    let (lo, hi) = ((hull.lowest)(a), (hull.lowest)(a + PI));
+    if m < 3 || lo == hi || uw(lo).1 >= -eps || uw(hi).1 <= eps {
+        return None;
+    }
+    // The first point of the chain from `from` (`len` edges on) whose
+    // height is above the line (`up`) or not: the crossing edge ends there.
+    let crossing = |from: usize, len: usize, up: bool| {
+        let (mut l, mut h) = (1, len);
+        while l < h {
+            let mid = (l + h) / 2;
+            if (uw(from + mid).1 > 0.0) == up {
+                h = mid;
+            } else {
+                l = mid + 1;
+            }
+        }
+        let (p0, p1) = (uw(from + l - 1), uw(from + l));
+        (p0.1.abs() > eps && p1.1.abs() > eps && (p0.1 <= 0.0) != (p1.1 <= 0.0))
+            .then(|| p0.0 + (p1.0 - p0.0) * (-p0.1) / (p1.1 - p0.1))
+    };
+    let u1 = crossing(lo, (hi + m - lo) % m, true)?;
+    let u2 = crossing(hi, (lo + m - hi) % m, false)?;
+    Some((u1.min(u2), u1.max(u2)))
 }
 
 /// How long a gap `gap > 0` surely lasts when it changes at `slope` now
@@ -1034,14 +1117,90 @@ mod tests {
     }
 
     #[test]
+    fn the_chords_bisection_finds_the_scans_ends() {
+        // The chord of random lines through near-circles' and polygons'
+        // hulls, by bisection and by the scan of every edge (the return's
+        // reference): the same ends, to the bit, whenever the bisection
+        // answers, and it answers for most lines.
+        let (mut answered, mut lines) = (0, 0);
+        for seed in 0..24u64 {
+            let v = if seed % 2 == 0 {
+                crate::part::samples::wobbly_circle(60 + 20 * seed as usize, 5, seed)
+            } else {
+                jittered_ngon(3 + seed as usize % 9, 30.0, 0.8, seed)
+            };
+            let Ok(part) = Part::new("p", &v, None) else {
+                continue;
+            };
+            let pf = PushFunction::from_part(&part).unwrap();
+            let r = max_radius(&pf);
+            let mut g = crate::part::samples::Lcg::new(seed);
+            for _ in 0..200 {
+                let (alpha, s) = (g.next_f64() * 6.0 - 3.0, pf.stable[0].angle);
+                let a = g.next_f64() * 3.0 - 1.5;
+                let (sn, cs) = a.sin_cos();
+                let (uc, wc) = (r * (g.next_f64() - 0.5), r * (1.6 * g.next_f64() - 0.8));
+                let rot = Rotation2::new(alpha - FRAC_PI_2 - s);
+                let pts = || -> Vec<Vector2<f64>> {
+                    pf.hull.iter().map(|p| rot * (p - pf.center)).collect()
+                };
+                let point = |i: usize| rot * (pf.hull[i] - pf.center);
+                let lowest = |a: f64| pf.support_vertex(s - alpha + a);
+                let hull = HullAt {
+                    all: &pts,
+                    len: pf.hull.len(),
+                    point: &point,
+                    lowest: &lowest,
+                };
+                // The scan, as the return's reference does it.
+                let uw: Vec<(f64, f64)> = pts()
+                    .iter()
+                    .map(|p| (uc + p.x * cs + p.y * sn, wc - p.x * sn + p.y * cs))
+                    .collect();
+                let m = uw.len();
+                let (mut ulo, mut uhi) = (f64::INFINITY, f64::NEG_INFINITY);
+                for (i, &(u0, w0)) in uw.iter().enumerate() {
+                    let (u1, w1) = uw[(i + 1) % m];
+                    if (w0 <= 0.0) != (w1 <= 0.0) || w0 == 0.0 {
+                        let u = u0 + (u1 - u0) * (-w0) / (w1 - w0);
+                        ulo = ulo.min(u);
+                        uhi = uhi.max(u);
+                    }
+                }
+                let crossed = ulo.is_finite();
+                lines += usize::from(crossed);
+                if let Some(c) = chord(&hull, a, (uc, wc, sn, cs), 1e-9 * r) {
+                    assert!(
+                        crossed,
+                        "seed {seed}: a chord where the line misses the hull"
+                    );
+                    assert_eq!(c, (ulo, uhi), "seed {seed} alpha {alpha} a {a}");
+                    answered += 1;
+                }
+            }
+        }
+        assert!(answered * 10 > lines * 9, "{answered} of {lines}");
+    }
+
+    #[test]
     fn the_fast_return_changes_no_landing() {
         // Skipped steps and steps the support function settles against the
         // reference, which tests the hull's points at every step: every
         // kind of landing must occur, and on short fences too, where a
         // crossing's chord runs past a fence end.
         let mut kinds = [0usize; 4];
-        for seed in 0..40u64 {
-            let v = jittered_ngon(3 + seed as usize % 9, 30.0, 0.8, seed);
+        for seed in 0..48u64 {
+            // (The last ones near-circles of many points, whose chords
+            // the bisection finds.)
+            let v = if seed < 40 {
+                jittered_ngon(3 + seed as usize % 9, 30.0, 0.8, seed)
+            } else {
+                crate::part::samples::wobbly_circle(
+                    120 + 40 * (seed as usize % 3),
+                    5 + seed as usize % 4,
+                    seed,
+                )
+            };
             let Ok(part) = Part::new("p", &v, None) else {
                 continue;
             };
