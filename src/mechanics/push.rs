@@ -477,6 +477,12 @@ impl PushFunction {
         v.dot(&Vector2::new(theta.cos(), theta.sin()))
     }
 
+    /// [`PushFunction::radius`] with `theta`'s cosine and sine given.
+    pub fn radius_along(&self, theta: f64, (cos, sin): (f64, f64)) -> f64 {
+        let v = self.hull[self.support_vertex(theta)] - self.center;
+        v.dot(&Vector2::new(cos, sin))
+    }
+
     /// The hull vertex touching a fence whose contact normal is `theta`
     /// (the vertex whose normal cone holds `theta`).
     pub fn support_vertex(&self, theta: f64) -> usize {

@@ -305,12 +305,31 @@ impl<'a> Lander<'a> {
         let soft = || pf.divergent_clearance(theta).min(rad(SOFT_LANDING_DEG));
         // The hull's reach toward the fence's line at fence angle `a`: its
         // support in the part's orientation relative to the fence then.
-        let support = |a: f64| pf.radius(s - alpha + a);
+        // (Given the fence angle's sine and cosine, the relative
+        // orientation's come from theta's by the sum of angles: within
+        // rounding of the support at those angles, far below the margins it
+        // is compared with.)
+        let (st, ct) = theta.sin_cos();
+        let relative =
+            |a: f64, (sa, ca): (f64, f64)| (s - alpha + a, st * ca + ct * sa, ct * ca - st * sa);
+        let support = |a: f64, sc: (f64, f64)| {
+            let (th, sn, cs) = relative(a, sc);
+            pf.radius_along(th, (cs, sn))
+        };
+        // And opposite it and to either side along the fence.
+        let across = |a: f64, sc: (f64, f64)| {
+            let (th, sn, cs) = relative(a, sc);
+            [
+                pf.radius_along(th + PI, (-cs, -sn)),
+                pf.radius_along(th - FRAC_PI_2, (sn, -cs)),
+                pf.radius_along(th + FRAC_PI_2, (-sn, cs)),
+            ]
+        };
         let miss = return_meets(
             fence,
             (center0, o0),
             &hull,
-            (r, &support),
+            (r, &support, &across),
             alpha,
             tol,
             &soft,
@@ -423,7 +442,7 @@ fn return_meets(
     fence: &Fence,
     (center0, o0): (Point2<f64>, Point2<f64>),
     hull: &HullAt,
-    (r, support): (f64, &dyn Fn(f64) -> f64),
+    (r, support, across): (f64, Along<f64>, Along<[f64; 3]>),
     alpha: f64,
     tol: f64,
     soft: &dyn Fn() -> f64,
@@ -494,7 +513,7 @@ fn return_meets(
         // them), the hull's points would say the same (a test compares
         // them); the points decide the rest.
         let eps = 1e-9 * r;
-        let wmin = wc - support(a);
+        let wmin = wc - support(a, (sn, cs));
         if fast && wmin > tol + eps {
             above = true;
             // Steps the hull's lowest point surely stays above the line
@@ -509,8 +528,9 @@ fn return_meets(
             continue;
         }
         if fast {
-            let wmax = wc + support(a + PI);
-            let (umin, umax) = (uc - support(a - FRAC_PI_2), uc + support(a + FRAC_PI_2));
+            let [opposite, left, right] = across(a, (sn, cs));
+            let wmax = wc + opposite;
+            let (umin, umax) = (uc - left, uc + right);
             let clear = |x: f64, y: f64| (x - y).abs() > eps;
             let crosses = wmin < -tol && wmax > tol;
             let settled = clear(wmin, -tol)
@@ -605,6 +625,10 @@ fn return_meets(
     }
     None
 }
+
+/// A value of the hull's support at a fence angle, given the angle's sine
+/// and cosine.
+type Along<'f, T> = &'f dyn Fn(f64, (f64, f64)) -> T;
 
 /// The hull about the center at a release: all its points (in order), one
 /// of them, and which is lowest toward the fence's line at a fence angle.
