@@ -194,13 +194,20 @@ impl SetIndex {
     }
 
     /// The node of `set` and its depth.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn get(&self, set: &ClassSet) -> Option<(usize, usize)> {
+        // (The table's lookup inlined in the searches' inner loops, the
+        // map's not.)
         let (id, depth) = match self {
             SetIndex::Dense(t) => t[set.word0() as usize],
-            SetIndex::Hashed(m) => *m.get(set)?,
+            SetIndex::Hashed(m) => Self::hashed(m, set)?,
         };
         (id != u32::MAX).then_some((id as usize, depth as usize))
+    }
+
+    #[inline(never)]
+    fn hashed(m: &FxHashMap<ClassSet, (u32, u32)>, set: &ClassSet) -> Option<(u32, u32)> {
+        m.get(set).copied()
     }
 
     pub(crate) fn insert(&mut self, set: &ClassSet, id: usize, depth: usize) {

@@ -400,9 +400,16 @@ fn valid_range(bounds: &[f64], k: usize, min_w: f64) -> bool {
 
 /// The widest valid range of a sweep (the last of equals), where it starts.
 fn widest_valid(bounds: &[f64], min_w: f64) -> Option<usize> {
-    (0..bounds.len().saturating_sub(1))
-        .filter(|&k| valid_range(bounds, k, min_w))
-        .max_by(|&a, &b| (bounds[a + 1] - bounds[a]).total_cmp(&(bounds[b + 1] - bounds[b])))
+    // (A plain loop: the filtered `max_by` was a pass of its own in the
+    // profile. Widths are positive, so `>=` orders them as `total_cmp`.)
+    let mut best: Option<(usize, f64)> = None;
+    for (k, b) in bounds.windows(2).enumerate() {
+        let w = b[1] - b[0];
+        if valid_range(bounds, k, min_w) && best.is_none_or(|(_, bw)| w >= bw) {
+            best = Some((k, w));
+        }
+    }
+    best.map(|(k, _)| k)
 }
 
 /// Two ends of ranges by the sum of their angles (ties: by index, so the
