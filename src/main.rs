@@ -573,8 +573,8 @@ fn batch_cmd(
             }
         }
     };
-    // One job runs on this thread (a worker's start and its own heap cost
-    // a one-part batch a millisecond).
+    // One job runs on this thread (starting a worker cost a one-part batch
+    // about a millisecond).
     if jobs == 1 {
         work();
     } else {

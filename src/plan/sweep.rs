@@ -400,8 +400,9 @@ fn valid_range(bounds: &[f64], k: usize, min_w: f64) -> bool {
 
 /// The widest valid range of a sweep (the last of equals), where it starts.
 fn widest_valid(bounds: &[f64], min_w: f64) -> Option<usize> {
-    // (A plain loop: the filtered `max_by` was a pass of its own in the
-    // profile. Widths are positive, so `>=` orders them as `total_cmp`.)
+    // (A plain loop, faster in the profile. Valid ranges are wider than
+    // the angle tolerance, so `>=` orders them as `total_cmp` does, and it
+    // keeps the last of equals as `max_by` did.)
     let mut best: Option<(usize, f64)> = None;
     for (k, b) in bounds.windows(2).enumerate() {
         let w = b[1] - b[0];
