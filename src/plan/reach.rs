@@ -285,56 +285,11 @@ impl<'a> Lander<'a> {
         let sc = alpha.sin_cos();
         let center0 = fence.pivot.fence_point_sc(alpha, sc, x, h);
         let o0 = fence.pivot.fence_point_sc(alpha, sc, 0.0, 0.0);
-        // The hull about the center at the release (built only when the
-        // support function cannot settle a step of the return).
-        let rot = Rotation2::new(alpha - FRAC_PI_2 - s);
-        let pts =
-            || -> Vec<Vector2<f64>> { pf.hull.iter().map(|p| rot * (p - pf.center)).collect() };
-        // One of them, and the one lowest toward the fence's line at fence
-        // angle `a` (a crossing's chord is found from these).
-        let point = |i: usize| rot * (pf.hull[i] - pf.center);
-        let lowest = |a: f64| pf.support_vertex(s - alpha + a);
-        let hull = HullAt {
-            all: &pts,
-            len: pf.hull.len(),
-            point: &point,
-            lowest: &lowest,
-        };
+        let hull = HullAt::new(pf, s, alpha);
         let theta = s - alpha;
         // (Only asked for when the fence meets the part.)
         let soft = || pf.divergent_clearance(theta).min(rad(SOFT_LANDING_DEG));
-        // The hull's reach toward the fence's line at fence angle `a`: its
-        // support in the part's orientation relative to the fence then.
-        // (Given the fence angle's sine and cosine, the relative
-        // orientation's come from theta's by the sum of angles: within
-        // rounding of the support at those angles, far below the margins it
-        // is compared with.)
-        let (st, ct) = theta.sin_cos();
-        let relative =
-            |a: f64, (sa, ca): (f64, f64)| (s - alpha + a, st * ca + ct * sa, ct * ca - st * sa);
-        let support = |a: f64, sc: (f64, f64)| {
-            let (th, sn, cs) = relative(a, sc);
-            pf.radius_along(th, (cs, sn))
-        };
-        // And opposite it and to either side along the fence.
-        let across = |a: f64, sc: (f64, f64)| {
-            let (th, sn, cs) = relative(a, sc);
-            [
-                pf.radius_along(th + PI, (-cs, -sn)),
-                pf.radius_along(th - FRAC_PI_2, (sn, -cs)),
-                pf.radius_along(th + FRAC_PI_2, (-sn, cs)),
-            ]
-        };
-        let miss = return_meets(
-            fence,
-            (center0, o0),
-            &hull,
-            (r, &support, &across),
-            alpha,
-            tol,
-            &soft,
-            fast,
-        );
+        let miss = return_meets(fence, (center0, o0), (&hull, r), alpha, tol, &soft, fast);
         (miss, center0.x, theta)
     }
 }
@@ -441,8 +396,7 @@ fn end_margin(half: f64, extent: (f64, f64)) -> (f64, Stop) {
 fn return_meets(
     fence: &Fence,
     (center0, o0): (Point2<f64>, Point2<f64>),
-    hull: &HullAt,
-    (r, support, across): (f64, Along<f64>, Along<[f64; 3]>),
+    (hull, r): (&HullAt, f64),
     alpha: f64,
     tol: f64,
     soft: &dyn Fn() -> f64,
@@ -513,7 +467,7 @@ fn return_meets(
         // them), the hull's points would say the same (a test compares
         // them); the points decide the rest.
         let eps = 1e-9 * r;
-        let wmin = wc - support(a, (sn, cs));
+        let wmin = wc - hull.support(a, (sn, cs));
         if fast && wmin > tol + eps {
             above = true;
             // Steps the hull's lowest point surely stays above the line
@@ -528,7 +482,7 @@ fn return_meets(
             continue;
         }
         if fast {
-            let [opposite, left, right] = across(a, (sn, cs));
+            let [opposite, left, right] = hull.across(a, (sn, cs));
             let wmax = wc + opposite;
             let (umin, umax) = (uc - left, uc + right);
             let clear = |x: f64, y: f64| (x - y).abs() > eps;
@@ -579,7 +533,7 @@ fn return_meets(
         // fence's line crosses it within the fence.
         let (mut wmin, mut wmax) = (f64::INFINITY, f64::NEG_INFINITY);
         let (mut ulo, mut uhi) = (f64::INFINITY, f64::NEG_INFINITY);
-        let pts = pts.get_or_insert_with(hull.all);
+        let pts = pts.get_or_insert_with(|| hull.points());
         let m = pts.len();
         uw.clear();
         uw.extend(
@@ -626,17 +580,71 @@ fn return_meets(
     None
 }
 
-/// A value of the hull's support at a fence angle, given the angle's sine
-/// and cosine.
-type Along<'f, T> = &'f dyn Fn(f64, (f64, f64)) -> T;
-
-/// The hull about the center at a release: all its points (in order), one
-/// of them, and which is lowest toward the fence's line at a fence angle.
+/// The hull about the center at a release of the part resting on a stable
+/// edge at orientation `s`, pushed by `alpha`: its points, and its support
+/// toward the fence's line at a fence angle.
 struct HullAt<'h> {
-    all: &'h dyn Fn() -> Vec<Vector2<f64>>,
-    len: usize,
-    point: &'h dyn Fn(usize) -> Vector2<f64>,
-    lowest: &'h dyn Fn(f64) -> usize,
+    pf: &'h PushFunction,
+    rot: Rotation2<f64>,
+    /// The part's orientation relative to the fence at the release.
+    theta: f64,
+    /// `theta`'s sine and cosine.
+    sc: (f64, f64),
+}
+
+impl<'h> HullAt<'h> {
+    fn new(pf: &'h PushFunction, s: f64, alpha: f64) -> HullAt<'h> {
+        let theta = s - alpha;
+        HullAt {
+            pf,
+            rot: Rotation2::new(alpha - FRAC_PI_2 - s),
+            theta,
+            sc: theta.sin_cos(),
+        }
+    }
+
+    /// Point `i` (built only when the support function cannot settle a
+    /// step of the return).
+    fn point(&self, i: usize) -> Vector2<f64> {
+        self.rot * (self.pf.hull[i] - self.pf.center)
+    }
+
+    /// All of them, in order.
+    fn points(&self) -> Vec<Vector2<f64>> {
+        (0..self.pf.hull.len()).map(|i| self.point(i)).collect()
+    }
+
+    /// The one lowest toward the fence's line at fence angle `a`.
+    fn lowest(&self, a: f64) -> usize {
+        self.pf.support_vertex(self.theta + a)
+    }
+
+    /// The relative orientation at fence angle `a` with its sine and
+    /// cosine, from `a`'s (`sa`, `ca`) and theta's by the sum of angles:
+    /// within rounding of the direct ones, far below the margins the
+    /// supports are compared with.
+    fn relative(&self, a: f64, (sa, ca): (f64, f64)) -> (f64, f64, f64) {
+        let (st, ct) = self.sc;
+        (self.theta + a, st * ca + ct * sa, ct * ca - st * sa)
+    }
+
+    /// The hull's reach toward the fence's line at fence angle `a` (sine
+    /// and cosine `sc`): its support in the part's orientation relative to
+    /// the fence then.
+    fn support(&self, a: f64, sc: (f64, f64)) -> f64 {
+        let (th, sn, cs) = self.relative(a, sc);
+        self.pf.radius_along(th, (cs, sn))
+    }
+
+    /// Its support opposite that and to either side along the fence.
+    fn across(&self, a: f64, sc: (f64, f64)) -> [f64; 3] {
+        let (th, sn, cs) = self.relative(a, sc);
+        [
+            self.pf.radius_along(th + PI, (-cs, -sn)),
+            self.pf.radius_along(th - FRAC_PI_2, (sn, -cs)),
+            self.pf.radius_along(th + FRAC_PI_2, (-sn, cs)),
+        ]
+    }
 }
 
 /// Where the fence's line at angle `a` crosses the hull (its frame's
@@ -653,12 +661,12 @@ fn chord(
     (uc, wc, sn, cs): (f64, f64, f64, f64),
     eps: f64,
 ) -> Option<(f64, f64)> {
-    let m = hull.len;
+    let m = hull.pf.hull.len();
     let uw = |i: usize| {
-        let p = (hull.point)(i % m);
+        let p = hull.point(i % m);
         (uc + p.x * cs + p.y * sn, wc - p.x * sn + p.y * cs)
     };
-    let (lo, hi) = ((hull.lowest)(a), (hull.lowest)(a + PI));
+    let (lo, hi) = (hull.lowest(a), hull.lowest(a + PI));
     if m < 3 || lo == hi || uw(lo).1 >= -eps || uw(hi).1 <= eps {
         return None;
     }
@@ -1164,20 +1172,10 @@ mod tests {
                 let a = g.next_f64() * 3.0 - 1.5;
                 let (sn, cs) = a.sin_cos();
                 let (uc, wc) = (r * (g.next_f64() - 0.5), r * (1.6 * g.next_f64() - 0.8));
-                let rot = Rotation2::new(alpha - FRAC_PI_2 - s);
-                let pts = || -> Vec<Vector2<f64>> {
-                    pf.hull.iter().map(|p| rot * (p - pf.center)).collect()
-                };
-                let point = |i: usize| rot * (pf.hull[i] - pf.center);
-                let lowest = |a: f64| pf.support_vertex(s - alpha + a);
-                let hull = HullAt {
-                    all: &pts,
-                    len: pf.hull.len(),
-                    point: &point,
-                    lowest: &lowest,
-                };
+                let hull = HullAt::new(&pf, s, alpha);
                 // The scan, as the return's reference does it.
-                let uw: Vec<(f64, f64)> = pts()
+                let uw: Vec<(f64, f64)> = hull
+                    .points()
                     .iter()
                     .map(|p| (uc + p.x * cs + p.y * sn, wc - p.x * sn + p.y * cs))
                     .collect();
