@@ -121,8 +121,7 @@ impl<'a> Sweeper<'a> {
         let min_w = self.min_w;
         let may_push = |i: usize, j: usize| {
             let (a, b) = (ends[i], ends[j]);
-            let w = b.0 - a.0;
-            if !(w > ANGLE_TOL && w >= min_w - 1e-12) {
+            if !valid_width(b.0 - a.0, min_w) {
                 return false;
             }
             // A cut point of either class between the ends (past the
@@ -394,7 +393,12 @@ impl<'a> Sweeper<'a> {
 /// Whether range `k` of a sweep, from `bounds[k]` to `bounds[k + 1]`, is
 /// valid: wider than the angle tolerance and at least `min_w`.
 fn valid_range(bounds: &[f64], k: usize, min_w: f64) -> bool {
-    let w = bounds[k + 1] - bounds[k];
+    valid_width(bounds[k + 1] - bounds[k], min_w)
+}
+
+/// Whether a range `w` wide is valid: wider than the angle tolerance and
+/// at least `min_w`.
+fn valid_width(w: f64, min_w: f64) -> bool {
     w > ANGLE_TOL && w >= min_w - 1e-12
 }
 
